@@ -1,0 +1,1 @@
+//! Sea, ship motion and simulation of the mobile harbor crane.

@@ -1,0 +1,1 @@
+//! Crane models (work in progress).

@@ -1,0 +1,1 @@
+//! Independent numerical oracle (work in progress).
