@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Produces the CasADi peer of the benchmarks:
+#   bench/peer/out/venv/           a Python venv with casadi (pinned below)
+#   bench/peer/out/crane_casadi.c  CasADi's generated C for M and c (compiled by build.rs)
+#   bench/peer/out/peer.json       CasADi's derive/emit times and op counts, crane and chain
+# Everything goes to bench/peer/out/, which git ignores. Re-running is cheap.
+#
+# Usage: bench/peer/setup.sh [options of casadi_crane.py, e.g. --kmax 12 --repeat 5]
+# Needs python3 with venv and network access to PyPI (first run only).
+set -euo pipefail
+
+CASADI_VERSION="3.8.2"
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+out="$here/out"
+venv="$out/venv"
+python="${PYTHON:-python3}"
+
+mkdir -p "$out"
+if [ ! -x "$venv/bin/python" ]; then
+    "$python" -m venv "$venv"
+fi
+if ! "$venv/bin/python" -c "import casadi, sys; sys.exit(casadi.__version__ != '$CASADI_VERSION')" 2>/dev/null; then
+    "$venv/bin/python" -m pip install --quiet --disable-pip-version-check "casadi==$CASADI_VERSION"
+fi
+
+"$venv/bin/python" "$here/casadi_crane.py" --out "$out" "$@"
+echo "peer ready; now: cargo run --release -p bench --bin eom  (or cargo bench -p bench)"

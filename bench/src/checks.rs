@@ -1,0 +1,154 @@
+//! Agreement checks, run before anything is timed.
+//!
+//! Two kinds: the peer against closed forms that need no derivation (the mass matrix as
+//! corrected in the reading notes of the paper, and c at rest, which is the gradient of U),
+//! and the peer against ours, entry by entry. Nothing is tuned to make them agree: a
+//! disagreement is reported with the entry and the worst sample.
+
+use std::ops::Range;
+
+use crate::samples::Sample;
+
+/// Names of the 12 compared entries: M_ij (row i, column j, 1-based) then c_i.
+pub const ENTRY_NAMES: [&str; 12] = [
+    "M11", "M12", "M13", "M21", "M22", "M23", "M31", "M32", "M33", "c1", "c2", "c3",
+];
+
+/// M and c of one sample, M row-major (`m[3 * i + j]` is M_ij).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Eval {
+    pub m: [f64; 9],
+    pub c: [f64; 3],
+}
+
+impl Eval {
+    /// A vector of three compared in the slots of c (M left zero), e.g. accelerations.
+    pub fn vector(v: [f64; 3]) -> Self {
+        Eval { m: [0.0; 9], c: v }
+    }
+
+    /// From CasADi's column-major M.
+    pub fn from_col_major(m: &[f64; 9], c: &[f64; 3]) -> Self {
+        let mut r = [0.0; 9];
+        for i in 0..3 {
+            for j in 0..3 {
+                r[3 * i + j] = m[i + 3 * j];
+            }
+        }
+        Eval { m: r, c: *c }
+    }
+
+    fn entries(&self) -> [f64; 12] {
+        let mut e = [0.0; 12];
+        e[..9].copy_from_slice(&self.m);
+        e[9..].copy_from_slice(&self.c);
+        e
+    }
+}
+
+/// The mass matrix in closed form (eq. (13) with the reading notes' corrections).
+pub fn mass_matrix_closed_form(x: &Sample) -> [f64; 9] {
+    let [m_t, m_p, _h, l, _x, _g] = x.p;
+    let [_y, th, de] = x.q;
+    let (phi, psi) = (x.s[3], x.s[6]);
+    let m12 = m_p * l * (phi.sin() * th.sin() * (de - psi).cos() + phi.cos() * th.cos());
+    let m13 = m_p * l * phi.sin() * th.cos() * (de - psi).sin();
+    let m22 = m_p * l * l;
+    let m33 = m_p * l * l * th.cos() * th.cos();
+    [m_t + m_p, m12, m13, m12, m22, 0.0, m13, 0.0, m33]
+}
+
+/// c with q' = 0 and the ship at rest in its (tilted) pose: the gradient of U (eq. (11)).
+pub fn gravity_closed_form(x: &Sample) -> [f64; 3] {
+    let [m_t, m_p, _h, l, _x, g] = x.p;
+    let [_y, th, de] = x.q;
+    let (phi, psi) = (x.s[3], x.s[6]);
+    [
+        g * (m_t + m_p) * psi.cos() * phi.sin(),
+        m_p * g * l * th.sin() * de.cos(),
+        m_p * g * l * th.cos() * de.sin(),
+    ]
+}
+
+/// The same sample with q' = 0 and the ship's rates and accelerations zero.
+pub fn at_rest(x: &Sample) -> Sample {
+    let mut r = *x;
+    r.q_d = [0.0; 3];
+    for i in [1, 2, 4, 5, 7, 8] {
+        r.s[i] = 0.0;
+    }
+    r
+}
+
+/// Worst relative disagreement per entry over many samples.
+#[derive(Clone, Debug)]
+pub struct Agreement {
+    pub label: String,
+    pub names: [&'static str; 12],
+    /// per entry: (worst relative error, sample index, value a, value b)
+    pub worst: [(f64, usize, f64, f64); 12],
+    pub samples: usize,
+}
+
+impl Agreement {
+    pub fn new(label: impl Into<String>) -> Self {
+        Agreement {
+            label: label.into(),
+            names: ENTRY_NAMES,
+            worst: [(0.0, 0, 0.0, 0.0); 12],
+            samples: 0,
+        }
+    }
+
+    /// Error of an entry relative to its own size, with a floor of 1e-3 of the largest
+    /// entry of the same output (M or c) so that structural zeros compare sensibly.
+    pub fn add(&mut self, index: usize, a: &Eval, b: &Eval) {
+        let (ea, eb) = (a.entries(), b.entries());
+        let scale = |r: Range<usize>| r.map(|k| ea[k].abs().max(eb[k].abs())).fold(0.0, f64::max);
+        let (sm, sc) = (scale(0..9), scale(9..12));
+        for k in 0..12 {
+            let floor = 1e-3 * if k < 9 { sm } else { sc };
+            let den = ea[k].abs().max(eb[k].abs()).max(floor);
+            let err = if den > 0.0 {
+                (ea[k] - eb[k]).abs() / den
+            } else {
+                0.0
+            };
+            // NaN counts as the worst possible.
+            let err = if err.is_nan() { f64::INFINITY } else { err };
+            if err > self.worst[k].0 {
+                self.worst[k] = (err, index, ea[k], eb[k]);
+            }
+        }
+        self.samples += 1;
+    }
+
+    /// Worst error over a range of entries (`0..9` for M, `9..12` for c).
+    pub fn max(&self, entries: Range<usize>) -> f64 {
+        self.worst[entries].iter().map(|w| w.0).fold(0.0, f64::max)
+    }
+
+    /// Prints the result; returns whether all entries in the range are within `tol`.
+    pub fn report(&self, entries: Range<usize>, tol: f64) -> bool {
+        let ok = self.max(entries.clone()) <= tol;
+        println!(
+            "  {:<44} {:>5} samples, max rel. error {:.2e}  {}",
+            self.label,
+            self.samples,
+            self.max(entries.clone()),
+            if ok { "ok" } else { "DISAGREE" }
+        );
+        if !ok {
+            for k in entries {
+                let w = &self.worst[k];
+                if w.0 > tol {
+                    println!(
+                        "      {}: rel. error {:.3e} at sample {}: {:.12e} vs {:.12e}",
+                        self.names[k], w.0, w.1, w.2, w.3
+                    );
+                }
+            }
+        }
+        ok
+    }
+}

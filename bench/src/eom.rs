@@ -1,0 +1,302 @@
+//! The `eom` benchmark: M + c and accelerations of the crane, ours against CasADi's C,
+//! on the same pre-generated varied inputs in the same run.
+//!
+//! Order: generate samples; check the peer against closed forms, ours against the peer
+//! (and both CasADi variants against each other); then time everything interleaved and
+//! print ns per call (median of runs) and the ratios CasADi / ours.
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use crate::checks::{self, Agreement, Eval};
+use crate::peer::{self, Casadi, Variant};
+use crate::samples::{self, Sample};
+use crate::timing::{self, Contender, Stats};
+
+/// Relative agreement required before timing.
+pub const TOL: f64 = 1e-9;
+
+/// Command-line options (`--n`, `--runs`, `--seed`, `--run-ms`); others are ignored
+/// (`cargo bench` passes `--bench`).
+#[derive(Clone, Copy, Debug)]
+pub struct Options {
+    pub n: usize,
+    pub seed: u64,
+    pub timing: timing::Config,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            n: 4096,
+            seed: 0x5eed_c4a7e,
+            timing: timing::Config::default(),
+        }
+    }
+}
+
+impl Options {
+    pub fn from_args(args: impl IntoIterator<Item = String>) -> Result<Self, String> {
+        let mut o = Options::default();
+        let mut it = args.into_iter();
+        while let Some(a) = it.next() {
+            let mut value = |name: &str| {
+                it.next()
+                    .ok_or_else(|| format!("{name} needs a value"))
+                    .and_then(|v| v.parse::<u64>().map_err(|e| format!("{name} {v}: {e}")))
+            };
+            match a.as_str() {
+                "--n" => o.n = value("--n")? as usize,
+                "--runs" => o.timing.runs = value("--runs")? as usize,
+                "--seed" => o.seed = value("--seed")?,
+                "--run-ms" => o.timing.run_time = Duration::from_millis(value("--run-ms")?),
+                "-h" | "--help" => {
+                    return Err("options: --n SAMPLES (4096) --runs RUNS (15) \
+                                --run-ms MS_PER_RUN (60) --seed SEED"
+                        .into());
+                }
+                _ => {}
+            }
+        }
+        if o.n == 0 || o.timing.runs == 0 {
+            return Err("--n and --runs must be positive".into());
+        }
+        Ok(o)
+    }
+}
+
+fn casadi_eval(f: &mut Casadi, x: &Sample) -> Eval {
+    let (mut m, mut c) = ([0.0; 9], [0.0; 3]);
+    f.eval(x, &mut m, &mut c);
+    Eval::from_col_major(&m, &c)
+}
+
+/// q'' from M and c by LU (nalgebra), as a user of the peer would get accelerations.
+fn solve(e: &Eval, f_y: f64) -> Option<nalgebra::Vector3<f64>> {
+    let m = nalgebra::Matrix3::from_row_slice(&e.m);
+    let rhs = nalgebra::Vector3::new(f_y - e.c[0], -e.c[1], -e.c[2]);
+    m.lu().solve(&rhs)
+}
+
+/// Checks the peer against closed forms and the two CasADi variants against each other.
+fn check_peer(samples: &[Sample], plain: &mut Casadi, cse: &mut Casadi) -> bool {
+    let mut closed_m = Agreement::new("CasADi M vs closed form (reading notes)");
+    let mut closed_g = Agreement::new("CasADi c at rest vs grad U (eq. 11)");
+    let mut variants = Agreement::new("crane_casadi vs crane_casadi_cse (M, c)");
+    for (i, x) in samples.iter().enumerate() {
+        let e = casadi_eval(plain, x);
+        let closed = Eval {
+            m: checks::mass_matrix_closed_form(x),
+            c: e.c,
+        };
+        closed_m.add(i, &e, &closed);
+        variants.add(i, &e, &casadi_eval(cse, x));
+        let rest = checks::at_rest(x);
+        let g = Eval::vector(casadi_eval(plain, &rest).c);
+        closed_g.add(i, &g, &Eval::vector(checks::gravity_closed_form(&rest)));
+    }
+    let a = closed_m.report(0..9, TOL);
+    let b = closed_g.report(9..12, TOL);
+    let c = variants.report(0..12, TOL);
+    a && b && c
+}
+
+fn print_stats(stats: &[Stats]) {
+    println!(
+        "  {:<48} {:>9} {:>9} {:>9}",
+        "ns per call (median of runs)", "median", "min", "max"
+    );
+    for s in stats {
+        println!(
+            "  {:<48} {:>9.1} {:>9.1} {:>9.1}",
+            s.name,
+            s.median(),
+            s.min(),
+            s.max()
+        );
+    }
+}
+
+fn find<'a>(stats: &'a [Stats], name: &str) -> Option<&'a Stats> {
+    stats.iter().find(|s| s.name == name)
+}
+
+const OURS_MC: &str = "ours: mass_matrix + bias";
+const OURS_ACC: &str = "ours: accelerations";
+const CAS_PLAIN: &str = "casadi C: crane_casadi (M + c)";
+const CAS_CSE: &str = "casadi C: crane_casadi_cse (M + c)";
+const CAS_ACC: &str = "casadi C (cse) M + c, then LU solve (nalgebra)";
+
+/// Runs the benchmark. Err when there was nothing to time, or when a check failed (the
+/// figures are then still printed).
+pub fn run(opt: Options) -> Result<(), String> {
+    println!("eom benchmark: crane M + c and accelerations, ns per call");
+    println!(
+        "  {} pre-generated varied inputs (seed {:#x}), {} runs of ~{} ms per contender, \
+         interleaved; median of runs",
+        opt.n,
+        opt.seed,
+        opt.timing.runs,
+        opt.timing.run_time.as_millis()
+    );
+    let samples = samples::generate(opt.n, opt.seed);
+    let mut ok = true;
+
+    match crate::peer_report::load() {
+        Ok(r) => crate::peer_report::print_crane(&r),
+        Err(e) => println!("CasADi peer report not read ({e})"),
+    }
+
+    let mut peers = match (Casadi::new(Variant::Plain), Casadi::new(Variant::Cse)) {
+        (Some(plain), Some(cse)) => Some((plain, cse)),
+        _ => {
+            println!("NOTE: {}", crate::PEER_HELP);
+            None
+        }
+    };
+
+    println!("checks before timing (tolerance {TOL:.0e} relative):");
+    if let Some((plain, cse)) = peers.as_mut() {
+        ok &= check_peer(&samples, plain, cse);
+    }
+    ok &= check_ours(&samples, peers.as_mut().map(|p| &mut p.1));
+
+    let mut contenders: Vec<Contender<'_>> = Vec::new();
+    add_ours(&mut contenders, &samples);
+    // Each timed CasADi contender owns its function object and work arrays.
+    for (name, variant) in [(CAS_PLAIN, Variant::Plain), (CAS_CSE, Variant::Cse)] {
+        if let Some(mut f) = Casadi::new(variant) {
+            let xs = samples.clone();
+            contenders.push(Contender::new(name, xs.len(), move || {
+                let (mut m, mut c) = ([0.0; 9], [0.0; 3]);
+                for x in &xs {
+                    f.eval(black_box(x), &mut m, &mut c);
+                    black_box((&mut m, &mut c));
+                }
+                m[0] + c[0]
+            }));
+        }
+    }
+    if let Some(mut f) = Casadi::new(Variant::Cse) {
+        let xs = samples.clone();
+        contenders.push(Contender::new(CAS_ACC, xs.len(), move || {
+            let mut acc = 0.0;
+            for x in &xs {
+                let e = casadi_eval(&mut f, black_box(x));
+                if let Some(a) = solve(&e, x.f_y) {
+                    acc += black_box(a)[1];
+                }
+            }
+            acc
+        }));
+    }
+    if contenders.is_empty() {
+        return Err("nothing to time: neither our generated code nor the peer is built".into());
+    }
+
+    let stats = timing::measure(&mut contenders, opt.timing);
+    drop(contenders);
+    print_stats(&stats);
+    print_ratios(&stats);
+    if ok {
+        Ok(())
+    } else {
+        Err("a check before timing failed (see above)".into())
+    }
+}
+
+fn print_ratios(stats: &[Stats]) {
+    let ours = find(stats, OURS_MC);
+    let (Some(ours), true) = (ours, peer::AVAILABLE) else {
+        return;
+    };
+    println!("ratios CasADi / ours (medians; > 1 means ours is faster):");
+    let mut best: Option<f64> = None;
+    for name in [CAS_PLAIN, CAS_CSE] {
+        if let Some(p) = find(stats, name) {
+            let r = p.median() / ours.median();
+            best = Some(best.map_or(r, |b: f64| b.min(r)));
+            println!("  {name:<48} / {OURS_MC}: {r:6.2}x");
+        }
+    }
+    if let (Some(a), Some(p)) = (find(stats, OURS_ACC), find(stats, CAS_ACC)) {
+        println!(
+            "  {CAS_ACC:<48} / {OURS_ACC}: {:6.2}x",
+            p.median() / a.median()
+        );
+    }
+    if let Some(b) = best {
+        println!(
+            "target (M + c at least 3x faster than the faster CasADi variant): {:.2}x, {}",
+            b,
+            if b >= 3.0 { "met" } else { "NOT met" }
+        );
+    }
+}
+
+#[cfg(harbor_crane)]
+fn check_ours(samples: &[Sample], peer: Option<&mut Casadi>) -> bool {
+    use crate::ours::{self, OurSample};
+    let Some(cse) = peer else {
+        println!("  ours vs CasADi: skipped (peer missing)");
+        return true;
+    };
+    let mut mc = Agreement::new("ours (mass_matrix, bias) vs CasADi (M, c)");
+    let mut acc = Agreement::new("ours accelerations vs LU of CasADi's M, c");
+    acc.names[9..12].copy_from_slice(&["y''", "theta''", "delta''"]);
+    let mut failed = 0usize;
+    for (i, x) in samples.iter().enumerate() {
+        let o = OurSample::from(x);
+        let e = casadi_eval(cse, x);
+        mc.add(i, &ours::eval(&o), &e);
+        match (ours::accelerations(&o), solve(&e, x.f_y)) {
+            (Some(a), Some(b)) => acc.add(i, &Eval::vector(a.into()), &Eval::vector(b.into())),
+            _ => failed += 1,
+        }
+    }
+    let a = mc.report(0..12, TOL);
+    let b = acc.report(9..12, TOL);
+    if failed > 0 {
+        println!("  accelerations failed (ours or LU) on {failed} samples");
+    }
+    a && b && failed == 0
+}
+
+#[cfg(not(harbor_crane))]
+fn check_ours(_samples: &[Sample], _peer: Option<&mut Casadi>) -> bool {
+    println!(
+        "  ours: not built (generated/src/crane.rs missing: run `cargo xtask regen`); \
+         timing the peer alone"
+    );
+    true
+}
+
+#[cfg(harbor_crane)]
+fn add_ours<'a>(contenders: &mut Vec<Contender<'a>>, samples: &[Sample]) {
+    use crate::ours::OurSample;
+    use harbor_eom::crane;
+    let xs: Vec<OurSample> = samples.iter().map(OurSample::from).collect();
+    let ys = xs.clone();
+    contenders.push(Contender::new(OURS_MC, xs.len(), move || {
+        for x in &xs {
+            let x = black_box(x);
+            let m = crane::mass_matrix(&x.p, &x.q, &x.s);
+            let c = crane::bias(&x.p, &x.q, &x.q_d, &x.s);
+            black_box((m, c));
+        }
+        0.0
+    }));
+    contenders.push(Contender::new(OURS_ACC, ys.len(), move || {
+        let mut acc = 0.0;
+        for x in &ys {
+            let x = black_box(x);
+            if let Ok(a) = crane::accelerations(&x.p, &x.q, &x.q_d, &x.s, &x.u) {
+                acc += black_box(a)[1];
+            }
+        }
+        acc
+    }));
+}
+
+#[cfg(not(harbor_crane))]
+fn add_ours(_contenders: &mut Vec<Contender<'_>>, _samples: &[Sample]) {}

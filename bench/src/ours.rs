@@ -1,0 +1,68 @@
+//! Our generated code, `harbor_eom::crane`, on the benchmark's samples.
+
+use harbor_eom::ShipMotion;
+use harbor_eom::crane::{self, Inputs, Params};
+use nalgebra::Vector3;
+
+use crate::checks::Eval;
+use crate::samples::Sample;
+
+/// A sample in the types of the `harbor_eom` API, converted before timing.
+#[derive(Clone, Copy, Debug)]
+pub struct OurSample {
+    pub p: Params,
+    pub q: Vector3<f64>,
+    pub q_d: Vector3<f64>,
+    pub s: ShipMotion,
+    pub u: Inputs,
+}
+
+impl From<&Sample> for OurSample {
+    fn from(x: &Sample) -> Self {
+        let [m_t, m_p, h, l, xg, g] = x.p;
+        let [z, z_d, z_dd, phi, phi_d, phi_dd, psi, psi_d, psi_dd] = x.s;
+        OurSample {
+            p: Params {
+                m_t,
+                m_p,
+                h,
+                l,
+                x: xg,
+                g,
+            },
+            q: Vector3::from(x.q),
+            q_d: Vector3::from(x.q_d),
+            s: ShipMotion {
+                z,
+                z_d,
+                z_dd,
+                phi,
+                phi_d,
+                phi_dd,
+                psi,
+                psi_d,
+                psi_dd,
+            },
+            u: Inputs { f_y: x.f_y },
+        }
+    }
+}
+
+/// M (row-major) and c from `mass_matrix` and `bias`.
+pub fn eval(x: &OurSample) -> Eval {
+    let m = crane::mass_matrix(&x.p, &x.q, &x.s);
+    let c = crane::bias(&x.p, &x.q, &x.q_d, &x.s);
+    let mut r = Eval::default();
+    for i in 0..3 {
+        for j in 0..3 {
+            r.m[3 * i + j] = m[(i, j)];
+        }
+        r.c[i] = c[i];
+    }
+    r
+}
+
+/// `accelerations`, or None where it reports an error.
+pub fn accelerations(x: &OurSample) -> Option<Vector3<f64>> {
+    crane::accelerations(&x.p, &x.q, &x.q_d, &x.s, &x.u).ok()
+}
