@@ -1,0 +1,4 @@
+//! Simulation of the crane on the moving ship: integrators, scenario runs, statistics.
+
+pub mod ode;
+pub mod smoother;
