@@ -1,1 +1,4 @@
 //! Sea, ship motion and simulation of the mobile harbor crane.
+
+pub mod config;
+pub mod sim;
