@@ -1,4 +1,6 @@
 //! Sea, ship motion and simulation of the mobile harbor crane.
 
 pub mod config;
+pub mod sea;
+pub mod ship;
 pub mod sim;

@@ -1,0 +1,39 @@
+//! The `harbor` command: one module per subcommand under `cli/`.
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+mod cli {
+    pub mod ship_stats;
+}
+
+#[derive(Parser)]
+#[command(
+    name = "harbor",
+    version,
+    about = "Sea, ship motion and crane dynamics of the mobile harbor"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Standard deviations of heave, roll and pitch in a sea state, as JSON.
+    ShipStats(cli::ship_stats::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::ShipStats(args) => cli::ship_stats::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
