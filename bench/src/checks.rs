@@ -72,12 +72,52 @@ pub fn gravity_closed_form(x: &Sample) -> [f64; 3] {
 
 /// The same sample with q' = 0 and the ship's rates and accelerations zero.
 pub fn at_rest(x: &Sample) -> Sample {
-    let mut r = *x;
+    let mut r = ship_still(x);
     r.q_d = [0.0; 3];
+    r
+}
+
+/// The ship's still (rates and accelerations zero), pose and q' kept.
+pub fn ship_still(x: &Sample) -> Sample {
+    let mut r = *x;
     for i in [1, 2, 4, 5, 7, 8] {
         r.s[i] = 0.0;
     }
     r
+}
+
+/// The point moved along q' by `t` (q + t q'), for finite differences of M.
+pub fn moved(x: &Sample, t: f64) -> Sample {
+    let mut r = *x;
+    for i in 0..3 {
+        r.q[i] += t * x.q_d[i];
+    }
+    r
+}
+
+/// Energy balance of the velocity terms with the ship still: q'^T (c - c_rest) must equal
+/// q'^T (dM/dt) q' / 2 (dM/dt = dM/dq q', by central differences with step `eps`), since
+/// dM/dt - 2C is skew. Takes the evaluations at x, at rest, and at q -+ eps q'; returns
+/// the difference of the two sides relative to the sum of the magnitudes of their terms.
+pub fn power_balance(x: &Sample, e: &Eval, rest: &Eval, back: &Eval, fwd: &Eval, eps: f64) -> f64 {
+    let v = x.q_d;
+    let (mut lhs, mut rhs, mut scale) = (0.0, 0.0, 0.0);
+    for i in 0..3 {
+        let t = v[i] * (e.c[i] - rest.c[i]);
+        lhs += t;
+        scale += t.abs();
+        for j in 0..3 {
+            let m_dot = (fwd.m[3 * i + j] - back.m[3 * i + j]) / (2.0 * eps);
+            let t = 0.5 * v[i] * m_dot * v[j];
+            rhs += t;
+            scale += t.abs();
+        }
+    }
+    if scale > 0.0 {
+        (lhs - rhs).abs() / scale
+    } else {
+        0.0
+    }
 }
 
 /// Worst relative disagreement per entry over many samples.

@@ -15,6 +15,8 @@ use crate::timing::{self, Contender, Stats};
 
 /// Relative agreement required before timing.
 pub const TOL: f64 = 1e-9;
+/// Tolerance of the checks that use finite differences.
+pub const FD_TOL: f64 = 1e-6;
 
 /// Command-line options (`--n`, `--runs`, `--seed`, `--run-ms`); others are ignored
 /// (`cargo bench` passes `--bench`).
@@ -83,6 +85,8 @@ fn check_peer(samples: &[Sample], plain: &mut Casadi, cse: &mut Casadi) -> bool 
     let mut closed_m = Agreement::new("CasADi M vs closed form (reading notes)");
     let mut closed_g = Agreement::new("CasADi c at rest vs grad U (eq. 11)");
     let mut variants = Agreement::new("crane_casadi vs crane_casadi_cse (M, c)");
+    let mut power_worst = (0.0f64, 0usize);
+    const EPS: f64 = 1e-5;
     for (i, x) in samples.iter().enumerate() {
         let e = casadi_eval(plain, x);
         let closed = Eval {
@@ -94,11 +98,40 @@ fn check_peer(samples: &[Sample], plain: &mut Casadi, cse: &mut Casadi) -> bool 
         let rest = checks::at_rest(x);
         let g = Eval::vector(casadi_eval(plain, &rest).c);
         closed_g.add(i, &g, &Eval::vector(checks::gravity_closed_form(&rest)));
+        let still = checks::ship_still(x);
+        let err = checks::power_balance(
+            &still,
+            &casadi_eval(plain, &still),
+            &casadi_eval(plain, &rest),
+            &casadi_eval(plain, &checks::moved(&still, -EPS)),
+            &casadi_eval(plain, &checks::moved(&still, EPS)),
+            EPS,
+        );
+        let err = if err.is_nan() { f64::INFINITY } else { err };
+        if err > power_worst.0 {
+            power_worst = (err, i);
+        }
     }
     let a = closed_m.report(0..9, TOL);
     let b = closed_g.report(9..12, TOL);
     let c = variants.report(0..12, TOL);
-    a && b && c
+    // Central differences: truncation and rounding allow about 1e-8 here.
+    let d = power_worst.0 <= FD_TOL;
+    println!(
+        "  {:<44} {:>5} samples, max rel. error {:.2e}  {}",
+        "CasADi q'.c_v = q'.(dM/dt).q'/2, ship still",
+        samples.len(),
+        power_worst.0,
+        if d {
+            "ok".to_string()
+        } else {
+            format!(
+                "DISAGREE (worst at sample {}; tolerance {FD_TOL:.0e})",
+                power_worst.1
+            )
+        }
+    );
+    a && b && c && d
 }
 
 fn print_stats(stats: &[Stats]) {
@@ -155,7 +188,9 @@ pub fn run(opt: Options) -> Result<(), String> {
         }
     };
 
-    println!("checks before timing (tolerance {TOL:.0e} relative):");
+    println!(
+        "checks before timing (tolerance {TOL:.0e} relative; {FD_TOL:.0e} where finite differences are used):"
+    );
     if let Some((plain, cse)) = peers.as_mut() {
         ok &= check_peer(&samples, plain, cse);
     }
