@@ -86,6 +86,17 @@ pub fn ship_still(x: &Sample) -> Sample {
     r
 }
 
+/// Heave folded into gravity: z and z' drop out of the equations and z'' acts as a change
+/// of g, so c at this point must equal c at the returned one (z = z' = z'' = 0, g + z'').
+pub fn heave_as_gravity(x: &Sample) -> Sample {
+    let mut r = *x;
+    r.p[5] += x.s[2];
+    r.s[0] = 0.0;
+    r.s[1] = 0.0;
+    r.s[2] = 0.0;
+    r
+}
+
 /// The point moved along q' by `t` (q + t q'), for finite differences of M.
 pub fn moved(x: &Sample, t: f64) -> Sample {
     let mut r = *x;

@@ -85,6 +85,7 @@ fn check_peer(samples: &[Sample], plain: &mut Casadi, cse: &mut Casadi) -> bool 
     let mut closed_m = Agreement::new("CasADi M vs closed form (reading notes)");
     let mut closed_g = Agreement::new("CasADi c at rest vs grad U (eq. 11)");
     let mut variants = Agreement::new("crane_casadi vs crane_casadi_cse (M, c)");
+    let mut heave = Agreement::new("CasADi c vs c with heave folded into g");
     let mut power_worst = (0.0f64, 0usize);
     const EPS: f64 = 1e-5;
     for (i, x) in samples.iter().enumerate() {
@@ -98,6 +99,7 @@ fn check_peer(samples: &[Sample], plain: &mut Casadi, cse: &mut Casadi) -> bool 
         let rest = checks::at_rest(x);
         let g = Eval::vector(casadi_eval(plain, &rest).c);
         closed_g.add(i, &g, &Eval::vector(checks::gravity_closed_form(&rest)));
+        heave.add(i, &e, &casadi_eval(plain, &checks::heave_as_gravity(x)));
         let still = checks::ship_still(x);
         let err = checks::power_balance(
             &still,
@@ -114,7 +116,7 @@ fn check_peer(samples: &[Sample], plain: &mut Casadi, cse: &mut Casadi) -> bool 
     }
     let a = closed_m.report(0..9, TOL);
     let b = closed_g.report(9..12, TOL);
-    let c = variants.report(0..12, TOL);
+    let c = variants.report(0..12, TOL) & heave.report(0..12, TOL);
     // Central differences: truncation and rounding allow about 1e-8 here.
     let d = power_worst.0 <= FD_TOL;
     println!(
