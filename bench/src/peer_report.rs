@@ -86,3 +86,31 @@ pub fn chain(r: &Value) -> Vec<ChainRow> {
         })
         .unwrap_or_default()
 }
+
+/// One row of SymPy's chain table (derive + emit only).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SympyRow {
+    pub k: u64,
+    pub derive_s: f64,
+    pub emit_s: f64,
+    pub ops_before_cse: u64,
+    pub ops_after_cse: u64,
+}
+
+/// SymPy's rows, if `sympy_crane.py` ran.
+pub fn sympy_chain(r: &Value) -> Vec<SympyRow> {
+    r["sympy"]["chain"]
+        .as_array()
+        .map(|rows| {
+            rows.iter()
+                .map(|v| SympyRow {
+                    k: u(v, "k"),
+                    derive_s: f(v, "derive_s"),
+                    emit_s: f(v, "emit_s"),
+                    ops_before_cse: u(v, "ops_before_cse"),
+                    ops_after_cse: u(v, "ops_after_cse"),
+                })
+                .collect()
+        })
+        .unwrap_or_default()
+}
