@@ -1,1 +1,29 @@
-//! Symbolic engine (work in progress).
+//! A symbolic engine made for Lagrangian mechanics.
+//!
+//! Expressions ([`Expr`]) are hash-consed and canonical; [`simplify`] brings them to an exact
+//! trigonometric normal form; [`diff`] and [`dt`] differentiate; [`LagrangesMethod`] forms
+//! `M(q, s) q'' + c(q, q', s, s', s'') = f`; [`emit`] writes Rust through `syn`.
+#![warn(missing_docs)]
+
+mod calculus;
+mod expr;
+mod rational;
+mod trig;
+
+pub use calculus::{diff, dt, eval, subs};
+pub use expr::{Expr, Node, Symbol, SymbolKind, arena_len};
+pub use rational::Rational;
+pub use trig::{equivalent, simplify};
+mod codegen;
+mod emit;
+mod factor;
+mod lagrange;
+mod system;
+
+pub use codegen::{FunctionStats, HEADER, Module, emit_root, emit_system};
+pub use emit::{Body, Lowering, OpCount, Output, format_file, lower, tree_ops};
+pub use factor::horner;
+pub use lagrange::{
+    BiasParts, DynamicSymbol, EquationsOfMotion, LagrangesMethod, energy_function, half,
+};
+pub use system::{Coordinate, Input, Parameter, System};

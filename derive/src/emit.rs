@@ -1,0 +1,416 @@
+//! Emission of Rust source: common subexpressions, `let` bindings with stable names, tokens
+//! through `quote`, parsed into a `syn::File` (invalid Rust fails here) and formatted.
+
+use std::collections::{BTreeMap, HashMap};
+
+use proc_macro2::{Literal, TokenStream};
+use quote::{format_ident, quote};
+
+use crate::expr::{Expr, Node};
+use crate::factor::horner;
+use crate::rational::Rational;
+
+/// Operation counts of emitted code.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct OpCount {
+    /// Additions and subtractions.
+    pub add: usize,
+    /// Multiplications (a power x^n counts n - 1).
+    pub mul: usize,
+    /// Divisions.
+    pub div: usize,
+    /// Calls of sin or cos (`sin_cos` counts two).
+    pub trig: usize,
+}
+
+impl OpCount {
+    /// Arithmetic operations: additions, multiplications, divisions.
+    pub fn arithmetic(&self) -> usize {
+        self.add + self.mul + self.div
+    }
+
+    fn plus(&mut self, o: OpCount) {
+        self.add += o.add;
+        self.mul += o.mul;
+        self.div += o.div;
+        self.trig += o.trig;
+    }
+}
+
+/// Operation count of an expression tree evaluated without sharing: each node as many times
+/// as it is reached. This is the cost "before CSE".
+pub fn tree_ops(e: Expr) -> OpCount {
+    let mut memo: HashMap<Expr, OpCount> = HashMap::new();
+    tree_ops_rec(e, &mut memo)
+}
+
+fn tree_ops_rec(e: Expr, memo: &mut HashMap<Expr, OpCount>) -> OpCount {
+    if let Some(&c) = memo.get(&e) {
+        return c;
+    }
+    let mut c = own_ops(e);
+    for ch in e.children() {
+        c.plus(tree_ops_rec(ch, memo));
+    }
+    memo.insert(e, c);
+    c
+}
+
+/// The operations of a node itself, children excluded.
+fn own_ops(e: Expr) -> OpCount {
+    let mut c = OpCount::default();
+    match &*e.node() {
+        Node::Num(_) | Node::Sym(_) => {}
+        Node::Sin(_) | Node::Cos(_) => c.trig = 1,
+        Node::Add(terms) => {
+            c.add = terms.len().saturating_sub(1);
+            c.mul = terms
+                .iter()
+                .filter(|(t, q)| !t.is_one() && !q.abs().is_one())
+                .count();
+        }
+        Node::Mul(factors) => {
+            let num: i32 = factors.iter().filter(|f| f.1 > 0).map(|f| f.1).sum();
+            let den: i32 = factors.iter().filter(|f| f.1 < 0).map(|f| -f.1).sum();
+            c.mul = (num.max(1) - 1 + (den.max(1) - 1)) as usize;
+            c.div = usize::from(den > 0);
+        }
+    }
+    c
+}
+
+/// A value computed by a function: a name for docs and the expression.
+#[derive(Clone, Debug)]
+pub struct Output {
+    /// Label used to name the subexpressions first needed by this output: `m12`, `c1`.
+    pub label: String,
+    /// The expression.
+    pub expr: Expr,
+}
+
+/// The body of one emitted function: bindings, then the result expressions.
+pub struct Body {
+    /// `let` statements in dependency order.
+    pub lets: Vec<TokenStream>,
+    /// One expression per output.
+    pub results: Vec<TokenStream>,
+    /// Symbols the body reads (leaves), sorted by the structural order.
+    pub symbols: Vec<Expr>,
+    /// Operations after CSE.
+    pub ops: OpCount,
+    /// Operations of the same outputs without sharing (before CSE, after factoring).
+    pub ops_before_cse: OpCount,
+}
+
+/// Options of [`lower`].
+#[derive(Clone, Copy, Debug)]
+pub struct Lowering {
+    /// Factor each output with the greedy Horner scheme before CSE.
+    pub factor: bool,
+}
+
+impl Default for Lowering {
+    fn default() -> Self {
+        Lowering { factor: true }
+    }
+}
+
+/// Lower outputs to Rust: factor, find shared subexpressions, name them, emit tokens.
+///
+/// Sin and cos of a symbol are always bound, as `s_<name>` and `c_<name>` (one `sin_cos` call
+/// when both are used); any other node that is used twice or more becomes a binding named
+/// `<label>_<k>` after the first output that needs it, so a change in one output renames
+/// only that output's subexpressions.
+pub fn lower(outputs: &[Output], opts: Lowering) -> Body {
+    let exprs: Vec<Expr> = outputs
+        .iter()
+        .map(|o| if opts.factor { horner(o.expr) } else { o.expr })
+        .collect();
+    // Reference counts over the DAG of all outputs.
+    let mut refs: HashMap<Expr, usize> = HashMap::new();
+    let mut order: Vec<Expr> = Vec::new();
+    for &e in &exprs {
+        count_refs(e, &mut refs, &mut order);
+    }
+    let mut before = OpCount::default();
+    for &e in &exprs {
+        before.plus(tree_ops(e));
+    }
+    let mut names: HashMap<Expr, String> = HashMap::new();
+    let mut lets = Vec::new();
+    let mut ops = OpCount::default();
+    let mut symbols = Vec::new();
+    // Trig atoms of symbols, grouped per angle.
+    let mut angles: BTreeMap<String, (Expr, bool, bool)> = BTreeMap::new();
+    for &e in &order {
+        match &*e.node() {
+            Node::Sym(_) => symbols.push(e),
+            Node::Sin(a) | Node::Cos(a) if a.as_symbol().is_some() => {
+                let id = a.as_symbol().expect("symbol").ident();
+                let entry = angles.entry(id.clone()).or_insert((*a, false, false));
+                if matches!(&*e.node(), Node::Sin(_)) {
+                    entry.1 = true;
+                    names.insert(e, format!("s_{id}"));
+                } else {
+                    entry.2 = true;
+                    names.insert(e, format!("c_{id}"));
+                }
+            }
+            _ => {}
+        }
+    }
+    symbols.sort_by(|a, b| a.structural_cmp(*b));
+    for (id, (arg, s, c)) in &angles {
+        let a = format_ident!("{}", id);
+        let (sn, cn) = (format_ident!("s_{}", id), format_ident!("c_{}", id));
+        let _ = arg;
+        match (s, c) {
+            (true, true) => {
+                lets.push(quote! { let (#sn, #cn) = #a.sin_cos(); });
+                ops.trig += 2;
+            }
+            (true, false) => {
+                lets.push(quote! { let #sn = #a.sin(); });
+                ops.trig += 1;
+            }
+            (false, true) => {
+                lets.push(quote! { let #cn = #a.cos(); });
+                ops.trig += 1;
+            }
+            (false, false) => {}
+        }
+    }
+    // Name shared compound nodes in the order the outputs first need them (post-order).
+    let mut counters: HashMap<String, usize> = HashMap::new();
+    let mut results = Vec::new();
+    for (o, &e) in outputs.iter().zip(&exprs) {
+        let mut stack_order = Vec::new();
+        post_order(e, &mut std::collections::HashSet::new(), &mut stack_order);
+        for n in stack_order {
+            if names.contains_key(&n) || !is_compound(n) || refs[&n] < 2 {
+                continue;
+            }
+            let k = counters.entry(o.label.clone()).or_insert(0);
+            let name = format!("{}_{}", o.label, k);
+            *k += 1;
+            let (tokens, _) = tokens_of(n, &names, true);
+            let ident = format_ident!("{}", name);
+            lets.push(quote! { let #ident = #tokens; });
+            ops.plus(own_ops(n));
+            names.insert(n, name);
+        }
+        let (tokens, _) = tokens_of(e, &names, false);
+        results.push(tokens);
+        if !names.contains_key(&e) {
+            ops.plus(unshared_ops(e, &names));
+        }
+    }
+    Body {
+        lets,
+        results,
+        symbols,
+        ops,
+        ops_before_cse: before,
+    }
+}
+
+fn is_compound(e: Expr) -> bool {
+    matches!(
+        &*e.node(),
+        Node::Add(_) | Node::Mul(_) | Node::Sin(_) | Node::Cos(_)
+    )
+}
+
+fn count_refs(e: Expr, refs: &mut HashMap<Expr, usize>, order: &mut Vec<Expr>) {
+    let n = refs.entry(e).or_insert(0);
+    *n += 1;
+    if *n > 1 {
+        return;
+    }
+    order.push(e);
+    for c in e.children() {
+        count_refs(c, refs, order);
+    }
+}
+
+fn post_order(e: Expr, seen: &mut std::collections::HashSet<Expr>, out: &mut Vec<Expr>) {
+    if !seen.insert(e) {
+        return;
+    }
+    for c in e.children() {
+        post_order(c, seen, out);
+    }
+    out.push(e);
+}
+
+/// Operations of an output expression that are not inside a named binding.
+fn unshared_ops(e: Expr, names: &HashMap<Expr, String>) -> OpCount {
+    let mut c = own_ops(e);
+    for ch in e.children() {
+        if !names.contains_key(&ch) {
+            c.plus(unshared_ops(ch, names));
+        }
+    }
+    c
+}
+
+/// Precedence of emitted tokens: 0 sum, 1 product, 2 primary (ident, call, parenthesized).
+type Prec = u8;
+
+fn paren(t: TokenStream, prec: Prec, need: Prec) -> TokenStream {
+    if prec < need {
+        quote! { (#t) }
+    } else {
+        t
+    }
+}
+
+/// A float literal without suffix noise: `2.0`, `0.5`.
+pub fn float_literal(v: f64) -> TokenStream {
+    assert!(v.is_finite(), "non-finite constant in generated code");
+    let lit = Literal::f64_unsuffixed(v.abs());
+    if v < 0.0 {
+        quote! { -#lit }
+    } else {
+        quote! { #lit }
+    }
+}
+
+/// A positive rational as tokens: `2.0`, `0.5`, `(1.0 / 3.0)`.
+fn rational_tokens(q: Rational) -> (TokenStream, Prec) {
+    let d = q.denom();
+    let binary = d & (d - 1) == 0;
+    if q.is_integer() || binary {
+        (float_literal(q.to_f64()), 2)
+    } else {
+        let (n, d) = (float_literal(q.numer() as f64), float_literal(d as f64));
+        (quote! { (#n / #d) }, 2)
+    }
+}
+
+/// Tokens of `e`: a bound node is written by its name unless `expand_self` (the binding's
+/// own `let` statement); children always by name when bound.
+fn tokens_of(e: Expr, names: &HashMap<Expr, String>, expand_self: bool) -> (TokenStream, Prec) {
+    if !expand_self && let Some(n) = names.get(&e) {
+        let id = format_ident!("{}", n);
+        return (quote! { #id }, 2);
+    }
+    match &*e.node() {
+        Node::Num(q) => {
+            if q.is_negative() {
+                let (t, _) = rational_tokens(q.abs());
+                (quote! { -#t }, 0)
+            } else {
+                rational_tokens(*q)
+            }
+        }
+        Node::Sym(s) => {
+            let id = format_ident!("{}", s.ident());
+            (quote! { #id }, 2)
+        }
+        Node::Sin(a) | Node::Cos(a) => {
+            let (t, p) = tokens_of(*a, names, false);
+            let t = paren(t, p, 2);
+            if matches!(&*e.node(), Node::Sin(_)) {
+                (quote! { #t.sin() }, 2)
+            } else {
+                (quote! { #t.cos() }, 2)
+            }
+        }
+        Node::Mul(factors) => {
+            let mut num: Vec<TokenStream> = Vec::new();
+            let mut den: Vec<TokenStream> = Vec::new();
+            for &(b, x) in factors.iter() {
+                let (t, p) = tokens_of(b, names, false);
+                let n = x.unsigned_abs();
+                let f = if n == 1 {
+                    paren(t, p, 2)
+                } else {
+                    let t = paren(t, p, 2);
+                    let n = Literal::i32_unsuffixed(n as i32);
+                    quote! { #t.powi(#n) }
+                };
+                if x > 0 { num.push(f) } else { den.push(f) }
+            }
+            let numer = if num.is_empty() {
+                quote! { 1.0 }
+            } else {
+                join(&num, quote! { * })
+            };
+            if den.is_empty() {
+                (numer, if num.len() == 1 { 2 } else { 1 })
+            } else {
+                let d = join(&den, quote! { * });
+                let d = if den.len() > 1 {
+                    quote! { (#d) }
+                } else {
+                    d
+                };
+                (quote! { #numer / #d }, 1)
+            }
+        }
+        Node::Add(terms) => {
+            // A positive term first reads better: `a - b` rather than `-b + a`.
+            let mut ts: Vec<(Expr, Rational)> = terms.to_vec();
+            if let Some(i) = ts.iter().position(|(_, c)| !c.is_negative()) {
+                let t = ts.remove(i);
+                ts.insert(0, t);
+            }
+            let mut out = TokenStream::new();
+            let single = ts.len() == 1;
+            for (i, (t, c)) in ts.iter().enumerate() {
+                let a = c.abs();
+                let body = if t.is_one() {
+                    rational_tokens(a).0
+                } else {
+                    let (tt, p) = tokens_of(*t, names, false);
+                    if a.is_one() {
+                        paren(tt, p, 1)
+                    } else if a.is_integer() || a.denom() & (a.denom() - 1) == 0 {
+                        let lit = float_literal(a.to_f64());
+                        let tt = paren(tt, p, 1);
+                        quote! { #lit * #tt }
+                    } else {
+                        let n = float_literal(a.numer() as f64);
+                        let d = float_literal(a.denom() as f64);
+                        let tt = paren(tt, p, 1);
+                        if a.numer() == 1 {
+                            quote! { #tt / #d }
+                        } else {
+                            quote! { #n * #tt / #d }
+                        }
+                    }
+                };
+                if i == 0 {
+                    if c.is_negative() {
+                        out.extend(quote! { -#body });
+                    } else {
+                        out.extend(body);
+                    }
+                } else if c.is_negative() {
+                    out.extend(quote! { - #body });
+                } else {
+                    out.extend(quote! { + #body });
+                }
+            }
+            (out, if single { 1 } else { 0 })
+        }
+    }
+}
+
+fn join(items: &[TokenStream], sep: TokenStream) -> TokenStream {
+    let mut out = TokenStream::new();
+    for (i, t) in items.iter().enumerate() {
+        if i > 0 {
+            out.extend(sep.clone());
+        }
+        out.extend(t.clone());
+    }
+    out
+}
+
+/// Parse tokens as a Rust file and format them; invalid Rust is an error naming the cause.
+pub fn format_file(tokens: TokenStream) -> Result<String, String> {
+    let file: syn::File = syn::parse2(tokens).map_err(|e| format!("emitted invalid Rust: {e}"))?;
+    Ok(prettyplease::unparse(&file))
+}

@@ -1,0 +1,128 @@
+//! Factoring a normal-form polynomial for evaluation: a greedy multivariate Horner scheme.
+//!
+//! The normal form is a flat sum of monomials, which is exact and canonical but costly to
+//! evaluate. [`horner`] pulls out, again and again, the factor shared by the most terms
+//! (ties broken by the structural order, so the result is deterministic): `m_p l (...)` comes
+//! out first when every term carries `m_p l`. The value is unchanged; only the shape is.
+
+use std::cmp::Ordering;
+
+use crate::expr::{Expr, Node};
+use crate::rational::Rational;
+
+type Term = (Vec<(Expr, i32)>, Rational);
+
+/// The expression rewritten as nested products and sums with fewer operations.
+pub fn horner(e: Expr) -> Expr {
+    let terms: Vec<Term> = e
+        .terms()
+        .into_iter()
+        .map(|(t, c)| {
+            let f = if t.is_one() { Vec::new() } else { t.factors() };
+            (f, c)
+        })
+        .collect();
+    build(terms)
+}
+
+fn product(f: &[(Expr, i32)]) -> Expr {
+    Expr::product_of(f.iter().copied())
+}
+
+fn build(mut terms: Vec<Term>) -> Expr {
+    if terms.len() <= 1 {
+        return Expr::sum_of(terms.iter().map(|(f, c)| (product(f), *c)));
+    }
+    // A common numeric factor is pulled out first: 2 a + 2 b = 2 (a + b).
+    let g = common_coefficient(&terms);
+    if !g.is_one() {
+        for t in &mut terms {
+            t.1 = t.1 / g;
+        }
+        return Expr::sum_of([(build(terms), g)]);
+    }
+    // The base (with positive exponent) that occurs in the most terms.
+    let mut best: Option<(Expr, usize)> = None;
+    let mut bases: Vec<Expr> = terms
+        .iter()
+        .flat_map(|(f, _)| f.iter().filter(|(_, x)| *x > 0).map(|(b, _)| *b))
+        .collect();
+    bases.sort_by(|a, b| a.structural_cmp(*b));
+    bases.dedup();
+    for b in bases {
+        let n = terms
+            .iter()
+            .filter(|(f, _)| f.iter().any(|(fb, x)| *fb == b && *x > 0))
+            .count();
+        let better = match best {
+            None => true,
+            Some((bb, bn)) => n > bn || (n == bn && b.structural_cmp(bb) == Ordering::Less),
+        };
+        if better {
+            best = Some((b, n));
+        }
+    }
+    let Some((base, count)) = best.filter(|&(_, n)| n >= 2) else {
+        return Expr::sum_of(terms.iter().map(|(f, c)| (product(f), *c)));
+    };
+    let _ = count;
+    let (mut with, mut without) = (Vec::new(), Vec::new());
+    for (f, c) in terms {
+        if let Some(i) = f.iter().position(|(fb, x)| *fb == base && *x > 0) {
+            let mut f = f;
+            f[i].1 -= 1;
+            if f[i].1 == 0 {
+                f.remove(i);
+            }
+            with.push((f, c));
+        } else {
+            without.push((f, c));
+        }
+    }
+    let inner = build(with);
+    let factored = nest(base, inner);
+    if without.is_empty() {
+        factored
+    } else {
+        Expr::sum_of([(factored, Rational::ONE), (build(without), Rational::ONE)])
+    }
+}
+
+/// `base * inner`, kept as a product node even when `inner` is a sum.
+fn nest(base: Expr, inner: Expr) -> Expr {
+    if inner.is_one() {
+        return base;
+    }
+    // A scaled sum `c (a + b)` keeps its coefficient outside: c * (base * (a + b)).
+    let (t, c) = inner.split_coeff();
+    match &*t.node() {
+        Node::Add(_) => Expr::sum_of([(Expr::product_of([(base, 1), (t, 1)]), c)]),
+        _ => Expr::sum_of([(Expr::product_of([(base, 1), (t, 1)]), c)]),
+    }
+}
+
+fn common_coefficient(terms: &[Term]) -> Rational {
+    fn gcd(a: i64, b: i64) -> i64 {
+        if b == 0 { a.abs() } else { gcd(b, a % b) }
+    }
+    let mut num = 0i64;
+    let mut den = 0i64;
+    for (_, c) in terms {
+        num = gcd(num, c.numer());
+        den = gcd(den, c.denom());
+    }
+    // Only pull out a factor that makes every coefficient an integer or keeps the sign
+    // positive-leading; the gcd of numerators over the lcm of denominators would do, but the
+    // simple gcd(num)/gcd(den) is exact when all denominators are equal, the common case.
+    let all_same_den = terms.iter().all(|(_, c)| c.denom() == den);
+    let g = if all_same_den {
+        Rational::new(num, den)
+    } else {
+        Rational::int(num)
+    };
+    if terms.iter().all(|(_, c)| c.is_negative()) {
+        -g
+    } else {
+        g
+    }
+}
