@@ -53,8 +53,8 @@ impl Options {
                 "--seed" => o.seed = value("--seed")?,
                 "--run-ms" => o.timing.run_time = Duration::from_millis(value("--run-ms")?),
                 "-h" | "--help" => {
-                    return Err("options: --n SAMPLES (4096) --runs RUNS (15) \
-                                --run-ms MS_PER_RUN (60) --seed SEED"
+                    return Err("options: --n SAMPLES (4096) --runs RUNS (31) \
+                                --run-ms MS_PER_RUN (20) --seed SEED"
                         .into());
                 }
                 _ => {}
@@ -160,6 +160,7 @@ const OURS_MC: &str = "ours: mass_matrix + bias";
 const OURS_ACC: &str = "ours: accelerations";
 const CAS_PLAIN: &str = "casadi C: crane_casadi (M + c)";
 const CAS_CSE: &str = "casadi C: crane_casadi_cse (M + c)";
+const TRIG_FLOOR: &str = "reference: sin_cos of theta, delta, phi, psi";
 const CAS_ACC: &str = "casadi C (cse) M + c, then LU solve (nalgebra)";
 
 /// Runs the benchmark. Err when there was nothing to time, or when a check failed (the
@@ -227,6 +228,21 @@ pub fn run(opt: Options) -> Result<(), String> {
             acc
         }));
     }
+    if !contenders.is_empty() {
+        // Not a peer: the trig that any M + c needs once, to read the figures against.
+        let xs = samples.clone();
+        contenders.push(Contender::new(TRIG_FLOOR, xs.len(), move || {
+            let mut acc = 0.0;
+            for x in &xs {
+                let x = black_box(x);
+                for a in [x.q[1], x.q[2], x.s[3], x.s[6]] {
+                    let (s, c) = a.sin_cos();
+                    acc += s * c;
+                }
+            }
+            acc
+        }));
+    }
     if contenders.is_empty() {
         return Err("nothing to time: neither our generated code nor the peer is built".into());
     }
@@ -247,19 +263,24 @@ fn print_ratios(stats: &[Stats]) {
     let (Some(ours), true) = (ours, peer::AVAILABLE) else {
         return;
     };
-    println!("ratios CasADi / ours (medians; > 1 means ours is faster):");
+    println!("ratios CasADi / ours: median of per-round ratios (> 1 means ours is faster):");
     let mut best: Option<f64> = None;
     for name in [CAS_PLAIN, CAS_CSE] {
         if let Some(p) = find(stats, name) {
-            let r = p.median() / ours.median();
+            let r = timing::paired_ratio(p, ours);
             best = Some(best.map_or(r, |b: f64| b.min(r)));
-            println!("  {name:<48} / {OURS_MC}: {r:6.2}x");
+            let (rmed, rmin) = (p.median() / ours.median(), p.min() / ours.min());
+            println!(
+                "  {name:<48} / {OURS_MC}: {r:6.2}x (of medians {rmed:.2}x, of minima {rmin:.2}x)"
+            );
         }
     }
     if let (Some(a), Some(p)) = (find(stats, OURS_ACC), find(stats, CAS_ACC)) {
         println!(
-            "  {CAS_ACC:<48} / {OURS_ACC}: {:6.2}x",
-            p.median() / a.median()
+            "  {CAS_ACC:<48} / {OURS_ACC}: {:6.2}x (of medians {:.2}x, of minima {:.2}x)",
+            timing::paired_ratio(p, a),
+            p.median() / a.median(),
+            p.min() / a.min()
         );
     }
     if let Some(b) = best {

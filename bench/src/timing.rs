@@ -31,16 +31,32 @@ pub struct Stats {
     pub name: String,
     /// ns per call, one per run, sorted
     pub runs: Vec<f64>,
+    /// the same in the order of the rounds (all contenders run once per round)
+    pub rounds: Vec<f64>,
+}
+
+/// Median of the per-round ratios a / b: both ran in the same round, close in time, so
+/// load from elsewhere on the machine mostly cancels.
+pub fn paired_ratio(a: &Stats, b: &Stats) -> f64 {
+    let mut r: Vec<f64> = a.rounds.iter().zip(&b.rounds).map(|(x, y)| x / y).collect();
+    r.sort_by(f64::total_cmp);
+    median_sorted(&r)
+}
+
+fn median_sorted(v: &[f64]) -> f64 {
+    let n = v.len();
+    if n == 0 {
+        f64::NAN
+    } else if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
 }
 
 impl Stats {
     pub fn median(&self) -> f64 {
-        let n = self.runs.len();
-        if n % 2 == 1 {
-            self.runs[n / 2]
-        } else {
-            0.5 * (self.runs[n / 2 - 1] + self.runs[n / 2])
-        }
+        median_sorted(&self.runs)
     }
 
     pub fn min(&self) -> f64 {
@@ -63,8 +79,8 @@ pub struct Config {
 impl Default for Config {
     fn default() -> Self {
         Config {
-            runs: 15,
-            run_time: Duration::from_millis(60),
+            runs: 31,
+            run_time: Duration::from_millis(20),
         }
     }
 }
@@ -102,11 +118,13 @@ pub fn measure(contenders: &mut [Contender<'_>], cfg: Config) -> Vec<Stats> {
     contenders
         .iter()
         .zip(runs)
-        .map(|(c, mut v)| {
+        .map(|(c, rounds)| {
+            let mut v = rounds.clone();
             v.sort_by(f64::total_cmp);
             Stats {
                 name: c.name.clone(),
                 runs: v,
+                rounds,
             }
         })
         .collect()
