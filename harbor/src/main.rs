@@ -5,6 +5,8 @@ use std::process::ExitCode;
 
 mod cli {
     pub mod ship_stats;
+    pub mod common;
+    pub mod simulate;
 }
 
 #[derive(Parser)]
@@ -22,12 +24,15 @@ struct Cli {
 enum Command {
     /// Standard deviations of heave, roll and pitch in a sea state, as JSON.
     ShipStats(cli::ship_stats::Args),
+    /// Simulate one scenario: time series CSV, figures (SVG, PNG), RMS/max summary.
+    Simulate(cli::simulate::Args),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::ShipStats(args) => cli::ship_stats::run(&args),
+        Command::Simulate(args) => cli::simulate::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
