@@ -1,4 +1,5 @@
 //! The derived equations set beside the paper's printed ones.
+#![allow(clippy::needless_range_loop)] // M_ij indexing reads like the paper
 
 use derive::{Expr, diff, simplify};
 use model::{Symbols, crane, crane_held};
