@@ -7,6 +7,7 @@ mod cli {
     pub mod ship_stats;
     pub mod common;
     pub mod simulate;
+    pub mod paper;
 }
 
 #[derive(Parser)]
@@ -26,6 +27,8 @@ enum Command {
     ShipStats(cli::ship_stats::Args),
     /// Simulate one scenario: time series CSV, figures (SVG, PNG), RMS/max summary.
     Simulate(cli::simulate::Args),
+    /// The paper's Section 3: three seas, six figures, table, observations, index.html.
+    Paper(cli::paper::Args),
 }
 
 fn main() -> ExitCode {
@@ -33,6 +36,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::ShipStats(args) => cli::ship_stats::run(&args),
         Command::Simulate(args) => cli::simulate::run(&args),
+        Command::Paper(args) => cli::paper::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
