@@ -1,0 +1,203 @@
+//! Shared support of the property tests: conversions from the generated crate's types to the
+//! oracle's, and proptest strategies for parameters, states, ship motions and forces.
+
+#![allow(dead_code)] // each test crate uses a part of the support
+
+use harbor_eom::{ShipMotion, crane, crane_held};
+use harbor_tests::{Crane, ShipState};
+use nalgebra::{DVector, Vector2, Vector3};
+use proptest::prelude::*;
+
+/// The bound on the sway angles of the random states.
+pub const DEG80: f64 = 80.0 * std::f64::consts::PI / 180.0;
+
+pub fn ship_state(s: &ShipMotion) -> ShipState {
+    ShipState {
+        z: s.z,
+        z_d: s.z_d,
+        z_dd: s.z_dd,
+        phi: s.phi,
+        phi_d: s.phi_d,
+        phi_dd: s.phi_dd,
+        psi: s.psi,
+        psi_d: s.psi_d,
+        psi_dd: s.psi_dd,
+    }
+}
+
+pub fn ship_motion(s: &ShipState) -> ShipMotion {
+    ShipMotion {
+        z: s.z,
+        z_d: s.z_d,
+        z_dd: s.z_dd,
+        phi: s.phi,
+        phi_d: s.phi_d,
+        phi_dd: s.phi_dd,
+        psi: s.psi,
+        psi_d: s.psi_d,
+        psi_dd: s.psi_dd,
+    }
+}
+
+/// The same pose, ship still.
+pub fn still(s: &ShipMotion) -> ShipMotion {
+    ShipMotion {
+        z: s.z,
+        phi: s.phi,
+        psi: s.psi,
+        ..ShipMotion::default()
+    }
+}
+
+pub fn oracle(p: &crane::Params) -> Crane {
+    Crane::free(p.m_t, p.m_p, p.h, p.l, p.x, p.g)
+}
+
+pub fn held_oracle(p: &crane_held::Params) -> Crane {
+    Crane::held(p.m_t, p.m_p, p.h, p.l, p.x, p.g, p.y)
+}
+
+pub fn dv3(v: &Vector3<f64>) -> DVector<f64> {
+    DVector::from_column_slice(v.as_slice())
+}
+
+pub fn dv2(v: &Vector2<f64>) -> DVector<f64> {
+    DVector::from_column_slice(v.as_slice())
+}
+
+/// Positive parameters over a few decades around Table 1 (g too, so that a hard-wired
+/// 9.81 cannot pass).
+pub fn params() -> impl Strategy<Value = crane::Params> {
+    (
+        500.0..20000.0f64,
+        500.0..50000.0f64,
+        2.0..40.0f64,
+        1.0..25.0f64,
+        -20.0..20.0f64,
+        1.0..25.0f64,
+    )
+        .prop_map(|(m_t, m_p, h, l, x, g)| crane::Params {
+            m_t,
+            m_p,
+            h,
+            l,
+            x,
+            g,
+        })
+}
+
+pub fn held_params() -> impl Strategy<Value = crane_held::Params> {
+    (params(), -20.0..20.0f64).prop_map(|(p, y)| crane_held::Params {
+        m_t: p.m_t,
+        m_p: p.m_p,
+        h: p.h,
+        l: p.l,
+        x: p.x,
+        g: p.g,
+        y,
+    })
+}
+
+/// Heave within 3 m, roll and pitch within 0.6 rad (beyond any sea state: the equations are
+/// exact, and larger angles make every trigonometric term count), rates and accelerations
+/// of matching size.
+pub fn ship() -> impl Strategy<Value = ShipMotion> {
+    (
+        (-3.0..3.0f64, -2.0..2.0f64, -3.0..3.0f64),
+        (-0.6..0.6f64, -0.5..0.5f64, -0.8..0.8f64),
+        (-0.6..0.6f64, -0.5..0.5f64, -0.8..0.8f64),
+    )
+        .prop_map(
+            |((z, z_d, z_dd), (phi, phi_d, phi_dd), (psi, psi_d, psi_dd))| ShipMotion {
+                z,
+                z_d,
+                z_dd,
+                phi,
+                phi_d,
+                phi_dd,
+                psi,
+                psi_d,
+                psi_dd,
+            },
+        )
+}
+
+/// `(q, q', q'')` of the free trolley: `|y| < 20 m`, `|theta|, |delta| < 80 deg`.
+pub fn state3() -> impl Strategy<Value = (Vector3<f64>, Vector3<f64>, Vector3<f64>)> {
+    (
+        (-20.0..20.0f64, -DEG80..DEG80, -DEG80..DEG80),
+        (-3.0..3.0f64, -2.0..2.0f64, -2.0..2.0f64),
+        (-5.0..5.0f64, -5.0..5.0f64, -5.0..5.0f64),
+    )
+        .prop_map(|(q, qd, qdd)| {
+            (
+                Vector3::new(q.0, q.1, q.2),
+                Vector3::new(qd.0, qd.1, qd.2),
+                Vector3::new(qdd.0, qdd.1, qdd.2),
+            )
+        })
+}
+
+/// `(q, q', q'')` of the held trolley.
+pub fn state2() -> impl Strategy<Value = (Vector2<f64>, Vector2<f64>, Vector2<f64>)> {
+    state3().prop_map(|(q, qd, qdd)| {
+        (
+            Vector2::new(q[1], q[2]),
+            Vector2::new(qd[1], qd[2]),
+            Vector2::new(qdd[1], qdd[2]),
+        )
+    })
+}
+
+/// Trolley force within 200 kN.
+pub fn inputs() -> impl Strategy<Value = crane::Inputs> {
+    (-2e5..2e5f64).prop_map(|f_y| crane::Inputs { f_y })
+}
+
+/// A random case of the free-trolley model.
+#[derive(Clone, Debug)]
+pub struct Case {
+    pub p: crane::Params,
+    pub q: Vector3<f64>,
+    pub q_d: Vector3<f64>,
+    pub q_dd: Vector3<f64>,
+    pub s: ShipMotion,
+    pub u: crane::Inputs,
+}
+
+pub fn case() -> impl Strategy<Value = Case> {
+    (params(), state3(), ship(), inputs()).prop_map(|(p, (q, q_d, q_dd), s, u)| Case {
+        p,
+        q,
+        q_d,
+        q_dd,
+        s,
+        u,
+    })
+}
+
+impl Case {
+    /// The generated `M q'' + c - f`.
+    pub fn generated_residual(&self) -> Vector3<f64> {
+        let (p, q, qd, s) = (&self.p, &self.q, &self.q_d, &self.s);
+        crane::mass_matrix(p, q, s) * self.q_dd + crane::bias(p, q, qd, s)
+            - crane::generalized_forces(&self.u)
+    }
+
+    /// The oracle's `d/dt dL/dq' - dL/dq - f` and its per-row tolerance.
+    pub fn oracle_residual(&self, oracle: &Crane) -> (DVector<f64>, DVector<f64>) {
+        let (q, qd, qdd) = (dv3(&self.q), dv3(&self.q_d), dv3(&self.q_dd));
+        let s = ship_state(&self.s);
+        let f = dv3(&crane::generalized_forces(&self.u));
+        let r = oracle.euler_lagrange(&q, &qd, &qdd, &s) - &f;
+        let tol = oracle.residual_tolerance(&q, &qd, &qdd, &s, &f);
+        (r, tol)
+    }
+}
+
+/// `max_i |a_i - b_i| / tol_i`: at most 1 when the two agree.
+pub fn error_ratio(a: &DVector<f64>, b: &DVector<f64>, tol: &DVector<f64>) -> f64 {
+    (0..a.len())
+        .map(|i| (a[i] - b[i]).abs() / tol[i])
+        .fold(0.0, f64::max)
+}
