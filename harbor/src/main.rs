@@ -4,10 +4,12 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 mod cli {
-    pub mod ship_stats;
     pub mod common;
-    pub mod simulate;
     pub mod paper;
+    pub mod sweep;
+    pub mod measured;
+    pub mod ship_stats;
+    pub mod simulate;
 }
 
 #[derive(Parser)]
@@ -29,6 +31,10 @@ enum Command {
     Simulate(cli::simulate::Args),
     /// The paper's Section 3: three seas, six figures, table, observations, index.html.
     Paper(cli::paper::Args),
+    /// Headings 0-360 deg x seeds in parallel: polar plots and the recommended heading.
+    Sweep(cli::sweep::Args),
+    /// Held-trolley sway on a measured ship motion (t, z, phi, psi CSV), Section 4.
+    Measured(cli::measured::Args),
 }
 
 fn main() -> ExitCode {
@@ -37,6 +43,8 @@ fn main() -> ExitCode {
         Command::ShipStats(args) => cli::ship_stats::run(&args),
         Command::Simulate(args) => cli::simulate::run(&args),
         Command::Paper(args) => cli::paper::run(&args),
+        Command::Sweep(args) => cli::sweep::run(&args),
+        Command::Measured(args) => cli::measured::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

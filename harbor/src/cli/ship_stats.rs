@@ -15,24 +15,25 @@ pub struct Args {
     #[arg(long, value_name = "FILE")]
     pub rao: Option<PathBuf>,
     /// Significant wave height H_1/3 (m).
-    #[arg(long, value_name = "H")]
+    #[arg(long, value_name = "H", allow_negative_numbers = true)]
     pub hs: f64,
     /// Mean wave period T1 (s) of the ITTC spectrum, eq. (3).
     #[arg(
         long,
         value_name = "T",
         conflicts_with = "tp",
+        allow_negative_numbers = true,
         required_unless_present = "tp"
     )]
     pub t1: Option<f64>,
     /// Peak period Tp (s) instead of T1 (T1 = 0.772 Tp).
-    #[arg(long, value_name = "T")]
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
     pub tp: Option<f64>,
     /// Direction in which the waves travel (deg): 180 head sea, 45 quartering, 90 beam.
     #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
     pub heading: f64,
     /// Also simulate this many seconds and report the time-domain standard deviations.
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
     pub time_domain: Option<f64>,
     /// Wave components of the time-domain realization.
     #[arg(long, default_value_t = 400)]
@@ -66,7 +67,7 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     };
     let vessel = match &args.rao {
         Some(path) => Vessel::Wamit(RaoTable::from_file(path)?),
-        None => Vessel::Builtin(BuiltinVessel::new()),
+        None => Vessel::Builtin(Box::new(BuiltinVessel::new())),
     };
     let sig = spectral_sigmas(&spectrum, &vessel, args.heading);
     let t1 = match spectrum {

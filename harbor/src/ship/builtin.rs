@@ -27,6 +27,9 @@
 //! The six rigid-body modes are solved together, [-w^2 (M + A) + i w B + C] xi = X: the surge
 //! and sway coupling is what makes the long-wave roll and pitch follow the wave slope.
 
+// Index loops mirror the matrix formulas (J^T D J, Gaussian elimination).
+#![allow(clippy::needless_range_loop)]
+
 use super::{Rao3, RaoSource};
 use crate::sea::GRAVITY;
 use num_complex::Complex64;
@@ -166,10 +169,16 @@ impl BuiltinVessel {
             * std::f64::consts::PI
             * (0.5 * height).powi(2)
             / (width * height);
+        // Vertically, the free surface above works at wave frequencies (well above the heave
+        // natural frequency) like a plane where the potential vanishes: its image, of opposite
+        // sign at twice the depth h of the pontoon axis, lowers the 2-D added mass by the
+        // factor 1 - a^2 / (2 h^2) to first order (a the half width).
+        let h_axis = -0.5 * (PONTOON_Z.0 + PONTOON_Z.1);
         let ca_z = rectangle_added_mass_coefficient(half_w, 0.5 * height)
             * std::f64::consts::PI
             * half_w.powi(2)
-            / (width * height);
+            / (width * height)
+            * (1.0 - half_w * half_w / (2.0 * h_axis * h_axis));
         let d_equiv = (4.0 * width * height / std::f64::consts::PI).sqrt();
         let ca_x = spheroid_k1(PONTOON_LENGTH / d_equiv);
         let nx = 115;
@@ -382,7 +391,7 @@ impl BuiltinVessel {
 
     /// All six RAOs (surge, sway, heave, roll, pitch, yaw) about the waterline origin.
     pub fn rao6(&self, omega: f64, heading_deg: f64) -> [Complex64; 6] {
-        if !(omega > 0.0 && omega.is_finite()) || !heading_deg.is_finite() {
+        if !(omega > 0.0 && omega.is_finite() && heading_deg.is_finite()) {
             return [Complex64::new(0.0, 0.0); 6];
         }
         let x = self.excitation(omega, heading_deg);

@@ -55,7 +55,7 @@ pub trait RaoSource {
 #[derive(Clone, Debug)]
 pub enum Vessel {
     /// The semi-submersible computed from its geometry (no file needed).
-    Builtin(BuiltinVessel),
+    Builtin(Box<BuiltinVessel>),
     /// RAOs read from a WAMIT `.4` file.
     Wamit(RaoTable),
 }

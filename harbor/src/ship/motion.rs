@@ -154,7 +154,7 @@ impl<'a> MotionStepper<'a> {
     pub fn next_sample(&mut self) -> MotionSample {
         let (v, d, dd) = self.source.combine(self.sc.iter().copied());
         self.step += 1;
-        if self.step % RESYNC == 0 {
+        if self.step.is_multiple_of(RESYNC) {
             let t = self.time();
             for (sc, w) in self.sc.iter_mut().zip(&self.source.omega) {
                 *sc = (w * t).sin_cos();

@@ -300,7 +300,7 @@ impl RaoTable {
 impl RaoSource for RaoTable {
     fn rao(&self, omega: f64, heading_deg: f64) -> Rao3 {
         let (lo, hi) = (self.omega[0], *self.omega.last().expect("two or more"));
-        if !(omega >= lo && omega <= hi) || !heading_deg.is_finite() {
+        if !(omega >= lo && omega <= hi && heading_deg.is_finite()) {
             return Rao3::ZERO;
         }
         let mut w = self

@@ -1,0 +1,170 @@
+//! Ship motion of the built-in vessel: conventions (long waves follow the surface), symmetry,
+//! derivatives, the stepper, statistics and hydrostatics against Table 1.
+
+use harbor::sea::{SeaSpec, Spectrum, WaveComponent, WaveField};
+use harbor::ship::{
+    BuiltinVessel, MotionSample, RaoSource, ShipMotionSource, spectral_sigmas, time_domain_sigmas,
+};
+use proptest::prelude::*;
+use std::sync::OnceLock;
+
+fn vessel() -> &'static BuiltinVessel {
+    static V: OnceLock<BuiltinVessel> = OnceLock::new();
+    V.get_or_init(BuiltinVessel::new)
+}
+
+fn single(chi: f64, period: f64, phase: f64) -> WaveField {
+    let w = 2.0 * std::f64::consts::PI / period;
+    WaveField::from_components(
+        chi,
+        vec![WaveComponent {
+            omega: w,
+            k: w * w / 9.81,
+            amplitude: 1.0,
+            phase,
+        }],
+    )
+    .unwrap()
+}
+
+/// Checks that heave follows the elevation, roll the slope dzeta/dy and pitch -dzeta/dx,
+/// computed from the sea surface of eq. (1) itself, to within `tol` of the slope amplitude.
+pub fn follows_surface(f: &WaveField, src: &ShipMotionSource, tol: f64) -> Result<(), String> {
+    let c = f.components()[0];
+    let d = 0.5;
+    for i in 0..24 {
+        let t = i as f64 * 2.0 * std::f64::consts::PI / c.omega / 24.0;
+        let s = src.sample(t);
+        let zeta = f.elevation(0.0, 0.0, t);
+        let slope_y = (f.elevation(0.0, d, t) - f.elevation(0.0, -d, t)) / (2.0 * d);
+        let slope_x = (f.elevation(d, 0.0, t) - f.elevation(-d, 0.0, t)) / (2.0 * d);
+        if (s.heave[0] - zeta).abs() > tol {
+            return Err(format!("t {t}: heave {} vs elevation {zeta}", s.heave[0]));
+        }
+        if (s.roll[0] - slope_y).abs() > tol * c.k {
+            return Err(format!("t {t}: roll {} vs dzeta/dy {slope_y}", s.roll[0]));
+        }
+        if (s.pitch[0] + slope_x).abs() > tol * c.k {
+            return Err(format!(
+                "t {t}: pitch {} vs -dzeta/dx {}",
+                s.pitch[0], -slope_x
+            ));
+        }
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(16))]
+
+    /// In a long wave the built-in vessel rides the surface: heave = zeta, roll = dzeta/dy
+    /// (port side up), pitch = -dzeta/dx (bow down), for any heading and phase. A wrong
+    /// heading convention, axis sign or sin/cos phase reference fails this.
+    #[test]
+    fn long_wave_follows_the_surface(chi in 0.0f64..360.0, phase in -3.14f64..3.14) {
+        let f = single(chi, 400.0, phase);
+        let src = ShipMotionSource::new(&f, vessel());
+        prop_assert!(follows_surface(&f, &src, 0.05).is_ok(), "{:?}", follows_surface(&f, &src, 0.05));
+    }
+
+    /// Mirror symmetry about the x-z plane: heave and pitch at 360 - chi equal those at chi,
+    /// roll changes sign.
+    #[test]
+    fn mirror_symmetry(chi in 0.0f64..180.0, period in 4.0f64..30.0) {
+        let w = 2.0 * std::f64::consts::PI / period;
+        let a = vessel().rao(w, chi);
+        let b = vessel().rao(w, 360.0 - chi);
+        let tol = 1e-9 * (a.heave.norm() + 1e-3);
+        prop_assert!((a.heave - b.heave).norm() < tol);
+        prop_assert!((a.pitch - b.pitch).norm() < 1e-9 * (a.pitch.norm() + 1e-6));
+        prop_assert!((a.roll + b.roll).norm() < 1e-9 * (a.roll.norm() + 1e-6));
+    }
+
+    /// The derivatives are the derivatives of the values (central differences).
+    #[test]
+    fn derivatives_are_consistent(seed: u64, chi in 0.0f64..360.0, t in 0.0f64..5000.0) {
+        let mut spec = SeaSpec::new(Spectrum::ittc_from_tp(0.88, 7.5).unwrap(), chi, seed);
+        spec.components = 60;
+        let src = ShipMotionSource::new(&WaveField::generate(&spec).unwrap(), vessel());
+        let h = 1e-3;
+        let (a, b, c) = (src.sample(t - h), src.sample(t), src.sample(t + h));
+        let pick = |s: &MotionSample| [s.heave, s.roll, s.pitch];
+        for j in 0..3 {
+            let (pa, pb, pc) = (pick(&a)[j], pick(&b)[j], pick(&c)[j]);
+            let scale = pb[2].abs() + pb[1].abs() + pb[0].abs() + 1e-12;
+            prop_assert!(((pc[0] - pa[0]) / (2.0 * h) - pb[1]).abs() < 1e-4 * scale);
+            prop_assert!(((pc[1] - pa[1]) / (2.0 * h) - pb[2]).abs() < 1e-4 * scale);
+        }
+    }
+}
+
+/// The rotation-recurrence stepper agrees with direct evaluation over a 600 s run at 100 Hz.
+#[test]
+fn stepper_matches_direct_evaluation() {
+    let mut spec = SeaSpec::new(Spectrum::ittc_from_tp(0.88, 7.5).unwrap(), 45.0, 11);
+    spec.components = 120;
+    let src = ShipMotionSource::new(&WaveField::generate(&spec).unwrap(), vessel());
+    let mut worst: f64 = 0.0;
+    for (i, (t, s)) in src.stepper(0.0, 0.01).take(60_001).enumerate() {
+        if i % 997 == 0 || i == 60_000 {
+            let d = src.sample(t);
+            for (x, y) in [s.heave, s.roll, s.pitch]
+                .iter()
+                .zip([d.heave, d.roll, d.pitch])
+            {
+                for k in 0..3 {
+                    worst = worst.max((x[k] - y[k]).abs() / (y[k].abs() + 1e-6));
+                }
+            }
+        }
+    }
+    assert!(worst < 1e-8, "stepper drifts by {worst}");
+}
+
+/// Time-domain standard deviations of a long realization agree with the spectral ones
+/// within 5 %.
+#[test]
+fn time_domain_agrees_with_spectrum() {
+    let s = Spectrum::ittc_from_tp(0.88, 7.5).unwrap();
+    let mut spec = SeaSpec::new(s, 45.0, 5);
+    spec.components = 300;
+    let src = ShipMotionSource::new(&WaveField::generate(&spec).unwrap(), vessel());
+    let td = time_domain_sigmas(&src, 20_000.0, 0.25).to_array();
+    let sp = spectral_sigmas(&s, vessel(), 45.0).to_array();
+    for j in 0..3 {
+        assert!(
+            (td[j] / sp[j] - 1.0).abs() < 0.05,
+            "motion {j}: {} vs {}",
+            td[j],
+            sp[j]
+        );
+    }
+}
+
+/// Hydrostatics from the geometry reproduce Table 1; the natural periods lie far above the
+/// sea-state-3 spectrum.
+#[test]
+fn hydrostatics_match_table_1() {
+    let h = vessel().hydrostatics();
+    assert!(
+        (h.volume / 50_712.0 - 1.0).abs() < 0.005,
+        "volume {}",
+        h.volume
+    );
+    assert!((h.z_b + 21.0 - 7.2162).abs() < 0.1, "KB {}", h.z_b + 21.0);
+    assert!((h.gm_t / 5.5284 - 1.0).abs() < 0.02, "GM_T {}", h.gm_t);
+    assert!((h.gm_l / 5.5284 - 1.0).abs() < 0.02, "GM_L {}", h.gm_l);
+    for p in h.natural_periods {
+        assert!(p > 2.0 * 7.5, "natural period {p} s");
+    }
+}
+
+/// Sea-state-3 heading order of the paper's section 3: roll largest in beam sea, then
+/// quartering, then head sea; pitch largest in head sea, smallest in beam sea.
+#[test]
+fn heading_order_of_roll_and_pitch() {
+    let s = Spectrum::ittc_from_tp(0.88, 7.5).unwrap();
+    let [h, q, b] = [180.0, 45.0, 90.0].map(|chi| spectral_sigmas(&s, vessel(), chi));
+    assert!(b.roll_deg > q.roll_deg && q.roll_deg > h.roll_deg);
+    assert!(h.pitch_deg > q.pitch_deg && q.pitch_deg > b.pitch_deg);
+}

@@ -1,0 +1,266 @@
+//! The WAMIT reader against the real semisub files, the conventions of the RAOs (heading,
+//! axis signs, phase reference) and the built-in vessel against WAMIT.
+//!
+//! The data live outside the repository, at ../shared/data/mss-semisub from the repository
+//! root or where HARBOR_WAMIT_DIR points; tests that need them say so and are skipped when
+//! the files are absent.
+
+use harbor::sea::{Spectrum, WaveComponent, WaveField};
+use harbor::ship::{BuiltinVessel, RaoSource, RaoTable, ShipMotionSource, spectral_sigmas};
+use std::path::PathBuf;
+use std::sync::OnceLock;
+
+fn wamit_dir() -> PathBuf {
+    match std::env::var_os("HARBOR_WAMIT_DIR") {
+        Some(d) => PathBuf::from(d),
+        None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/mss-semisub"),
+    }
+}
+
+fn table() -> Option<&'static RaoTable> {
+    static T: OnceLock<Option<RaoTable>> = OnceLock::new();
+    T.get_or_init(|| {
+        let path = wamit_dir().join("semisub.4");
+        if !path.exists() {
+            eprintln!(
+                "SKIPPED: {} is absent (set HARBOR_WAMIT_DIR to the mss-semisub folder)",
+                path.display()
+            );
+            return None;
+        }
+        Some(RaoTable::from_file(&path).expect("the real semisub.4 parses"))
+    })
+    .as_ref()
+}
+
+fn builtin() -> &'static BuiltinVessel {
+    static V: OnceLock<BuiltinVessel> = OnceLock::new();
+    V.get_or_init(BuiltinVessel::new)
+}
+
+const HEADINGS: [f64; 3] = [180.0, 45.0, 90.0];
+
+fn sea_state_3() -> Spectrum {
+    Spectrum::ittc_from_tp(0.88, 7.5).unwrap()
+}
+
+/// Prints the comparison table of docs/ship-motion.md:
+/// `cargo test -p harbor --test ship_wamit -- --ignored --nocapture comparison_table`.
+#[test]
+#[ignore]
+fn comparison_table() {
+    let Some(t) = table() else { return };
+    let v = builtin();
+    let periods = [5.0, 6.0, 7.0, 7.5, 8.0, 9.0, 10.0, 12.0, 15.0, 20.0, 30.0];
+    for (m, name, unit, scale) in [
+        (0, "heave", "m/m", 1.0),
+        (1, "roll", "deg/m", 180.0 / std::f64::consts::PI),
+        (2, "pitch", "deg/m", 180.0 / std::f64::consts::PI),
+    ] {
+        println!(
+            "\n| {name} |{unit}| chi = 180: WAMIT | built-in | chi = 45: WAMIT | built-in | chi = 90: WAMIT | built-in |"
+        );
+        println!("|---|---|---|---|---|---|---|---|");
+        for per in periods {
+            let w = 2.0 * std::f64::consts::PI / per;
+            let mut row = format!("| {per} s | |");
+            for h in HEADINGS {
+                let a = t.rao(w, h).to_array()[m].norm() * scale;
+                let b = v.rao(w, h).to_array()[m].norm() * scale;
+                row += &format!(" {a:.4} | {b:.4} |");
+            }
+            println!("{row}");
+        }
+    }
+    println!("\n| sea state 3 | chi | WAMIT | built-in | ratio |");
+    println!("|---|---|---|---|---|");
+    for h in HEADINGS {
+        let a = spectral_sigmas(&sea_state_3(), t, h).to_array();
+        let b = spectral_sigmas(&sea_state_3(), v, h).to_array();
+        for (m, name) in ["heave (m)", "roll (deg)", "pitch (deg)"]
+            .iter()
+            .enumerate()
+        {
+            println!(
+                "| {name} | {h} | {:.4} | {:.4} | {:.2} |",
+                a[m],
+                b[m],
+                b[m] / a[m]
+            );
+        }
+    }
+}
+
+#[test]
+fn real_file_grid() {
+    let Some(t) = table() else { return };
+    assert_eq!(t.frequencies().len(), 29);
+    assert_eq!(t.headings().len(), 19);
+    assert!((t.frequencies()[0] - 2.0 * std::f64::consts::PI / 100.0).abs() < 1e-12);
+    // Interpolation returns node values at the nodes.
+    let w = t.frequencies()[7];
+    for (h, &beta) in t.headings().iter().enumerate() {
+        let r = t.rao(w, beta).to_array();
+        for (m, v) in r.iter().enumerate() {
+            assert!((v - t.at_node(m, h, 7)).norm() < 1e-15);
+        }
+    }
+}
+
+/// The conventions of the file and of its use: in a 100 s wave (the longest in the table)
+/// the WAMIT vessel rides the surface of eq. (1), within the dynamic amplification left at
+/// that period.
+#[test]
+fn wamit_long_wave_follows_the_surface() {
+    let Some(t) = table() else { return };
+    for chi in [0.0, 30.0, 90.0, 150.0, 180.0, 200.0, 300.0] {
+        for phase in [0.0, 1.0, -2.5] {
+            let w = 2.0 * std::f64::consts::PI / 100.0;
+            let f = WaveField::from_components(
+                chi,
+                vec![WaveComponent {
+                    omega: w,
+                    k: w * w / 9.81,
+                    amplitude: 1.0,
+                    phase,
+                }],
+            )
+            .unwrap();
+            let src = ShipMotionSource::new(&f, t);
+            let c = f.components()[0];
+            let d = 0.5;
+            for i in 0..24 {
+                let tt = i as f64 * 100.0 / 24.0;
+                let s = src.sample(tt);
+                let zeta = f.elevation(0.0, 0.0, tt);
+                let sy = (f.elevation(0.0, d, tt) - f.elevation(0.0, -d, tt)) / (2.0 * d);
+                let sx = (f.elevation(d, 0.0, tt) - f.elevation(-d, 0.0, tt)) / (2.0 * d);
+                assert!((s.heave[0] - zeta).abs() < 0.02, "chi {chi}: heave");
+                assert!(
+                    (s.roll[0] - sy).abs() < 0.12 * c.k,
+                    "chi {chi}: roll {} vs {sy}",
+                    s.roll[0]
+                );
+                assert!(
+                    (s.pitch[0] + sx).abs() < 0.12 * c.k,
+                    "chi {chi}: pitch {} vs {}",
+                    s.pitch[0],
+                    -sx
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn headings_above_180_by_symmetry_and_no_extrapolation() {
+    let Some(t) = table() else { return };
+    let w = 2.0 * std::f64::consts::PI / 9.0;
+    for beta in [10.0, 45.0, 135.0] {
+        let (a, b) = (t.rao(w, beta), t.rao(w, 360.0 - beta));
+        assert_eq!(a.heave, b.heave);
+        assert_eq!(a.pitch, b.pitch);
+        assert_eq!(a.roll, -b.roll);
+        assert_eq!(t.rao(w, beta - 360.0), a);
+    }
+    // Beyond the table (T < 4.5 s or T > 100 s) the RAO is zero.
+    assert_eq!(
+        t.rao(2.0 * std::f64::consts::PI / 4.0, 90.0).heave.norm(),
+        0.0
+    );
+    assert_eq!(
+        t.rao(2.0 * std::f64::consts::PI / 150.0, 90.0).heave.norm(),
+        0.0
+    );
+    // Midway between headings, the mean of the neighbours.
+    let m = t.rao(w, 45.0).roll;
+    let mean = (t.rao(w, 40.0).roll + t.rao(w, 50.0).roll) * 0.5;
+    assert!((m - mean).norm() < 1e-15);
+}
+
+/// The built-in vessel against WAMIT in sea state 3: within a factor of two wherever the
+/// WAMIT motion is not negligible, and the same heading order for roll and pitch.
+#[test]
+fn builtin_within_factor_two_of_wamit() {
+    let Some(t) = table() else { return };
+    let w: Vec<[f64; 3]> = HEADINGS
+        .iter()
+        .map(|&h| spectral_sigmas(&sea_state_3(), t, h).to_array())
+        .collect();
+    let b: Vec<[f64; 3]> = HEADINGS
+        .iter()
+        .map(|&h| spectral_sigmas(&sea_state_3(), builtin(), h).to_array())
+        .collect();
+    for m in 0..3 {
+        let largest = w.iter().map(|x| x[m]).fold(0.0, f64::max);
+        for h in 0..3 {
+            if w[h][m] > 0.01 * largest {
+                let r = b[h][m] / w[h][m];
+                assert!(
+                    (0.5..2.0).contains(&r),
+                    "motion {m} heading {}: ratio {r}",
+                    HEADINGS[h]
+                );
+            }
+        }
+    }
+    for m in [1, 2] {
+        let order = |x: &Vec<[f64; 3]>| {
+            let mut idx = [0usize, 1, 2];
+            idx.sort_by(|&i, &j| x[j][m].total_cmp(&x[i][m]));
+            idx
+        };
+        assert_eq!(order(&w), order(&b), "heading order of motion {m}");
+    }
+}
+
+fn parse_err(text: &str) -> String {
+    RaoTable::parse(text, "bad.4").unwrap_err().to_string()
+}
+
+#[test]
+fn bad_files_name_the_line_and_the_fault() {
+    let good = "  4.5 0.0 3 1.0 0.0 1.0 0.0\n";
+    let e = parse_err(&format!("{good}  4.5 0.0 3 1.0 0.0 1.0\n"));
+    assert!(e.starts_with("bad.4:2:") && e.contains("7 columns"), "{e}");
+    let e = parse_err("  4.5 0.0 3 abc 0.0 1.0 0.0\n");
+    assert!(e.starts_with("bad.4:1:") && e.contains("modulus"), "{e}");
+    let e = parse_err("  4.5 0.0 3 2.0 0.0 1.0 0.0\n");
+    assert!(e.contains("bad.4:1:") && e.contains("disagrees"), "{e}");
+    let e = parse_err("  4.5 0.0 3 1.0 90.0 1.0 0.0\n");
+    assert!(e.contains("bad.4:1:") && e.contains("phase"), "{e}");
+    let e = parse_err("  4.5 0.0 9 1.0 0.0 1.0 0.0\n");
+    assert!(e.contains("bad.4:1:") && e.contains("mode 9"), "{e}");
+    let e = parse_err("  -1.0 0.0 3 1.0 0.0 1.0 0.0\n");
+    assert!(e.contains("bad.4:1:") && e.contains("period"), "{e}");
+    let e = parse_err("  4.5 200.0 3 1.0 0.0 1.0 0.0\n");
+    assert!(e.contains("bad.4:1:") && e.contains("heading"), "{e}");
+    let e = parse_err(&format!("{good}{good}"));
+    assert!(
+        e.contains("bad.4:2:") && e.contains("duplicate") && e.contains("line 1"),
+        "{e}"
+    );
+    let mut grid = String::new();
+    for per in ["4.5", "9.0"] {
+        for beta in ["0.0", "180.0"] {
+            for mode in [3, 4, 5] {
+                if !(per == "9.0" && beta == "180.0" && mode == 4) {
+                    grid += &format!("{per} {beta} {mode} 1.0 0.0 1.0 0.0\n");
+                }
+            }
+        }
+    }
+    let e = parse_err(&grid);
+    assert!(
+        e.contains("missing mode 4") && e.contains("period 9 s"),
+        "{e}"
+    );
+    assert!(parse_err("").contains("no data"));
+    let e = RaoTable::from_file(std::path::Path::new("no/such/file.4"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("no/such/file.4") && e.contains("cannot read"),
+        "{e}"
+    );
+}
