@@ -51,6 +51,12 @@ fn sea_state_3() -> Spectrum {
 fn comparison_table() {
     let Some(t) = table() else { return };
     let v = builtin();
+    println!("{:?}", v.hydrostatics());
+    let a = v.added_mass();
+    println!(
+        "A33 {:.4e} A44 {:.4e} A55 {:.4e}",
+        a[2][2], a[3][3], a[4][4]
+    );
     let periods = [5.0, 6.0, 7.0, 7.5, 8.0, 9.0, 10.0, 12.0, 15.0, 20.0, 30.0];
     for (m, name, unit, scale) in [
         (0, "heave", "m/m", 1.0),
