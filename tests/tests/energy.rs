@@ -161,7 +161,11 @@ fn held_calm_water_energy_is_conserved() {
 /// smaller steps RK4 tends towards 4 as the nonlinear `dt^4` part takes over).
 fn drift_order(tab: &Tableau) -> f64 {
     let p = tab.order as f64;
-    if tab.order % 2 == 0 { p + 1.0 } else { p }
+    if tab.order.is_multiple_of(2) {
+        p + 1.0
+    } else {
+        p
+    }
 }
 
 #[test]
@@ -249,7 +253,7 @@ fn balance_error(accel: Accel, seconds: f64) -> f64 {
         dt,
         (seconds / dt).round() as usize,
         |t, y| {
-            if n % per_second == 0 && n > 0 {
+            if n.is_multiple_of(per_second) && n > 0 {
                 worst = worst.max((h(t, y) - h0 - y[6]).abs() / y[7]);
             }
             n += 1;
