@@ -222,7 +222,11 @@ impl Figure for Polar<'_> {
                 .max(1e-9);
             let r_axis = nice_ceiling(r_max);
             let lim = r_axis * 1.25;
-            let mut chart = ChartBuilder::on(area)
+            // Square plotting area, so that circles are round.
+            let (w, h) = area.dim_in_pixel();
+            let side = w.min(h.saturating_sub(30));
+            let area = area.margin(0, h.saturating_sub(side + 30), (w - side) / 2, (w - side) / 2);
+            let mut chart = ChartBuilder::on(&area)
                 .margin(12)
                 .caption(name.as_str(), (FONT, 17))
                 .build_cartesian_2d(-lim..lim, -lim..lim)

@@ -1,6 +1,7 @@
 //! Simulation of the crane on the moving ship: integrators, scenario runs, statistics.
 
 pub mod eom;
+pub mod measured;
 pub mod ode;
 pub mod output;
 pub mod paper;

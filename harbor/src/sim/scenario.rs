@@ -9,7 +9,7 @@ use crate::ship::{BuiltinVessel, RaoTable, ShipMotionSource, Vessel};
 /// Loads the vessel named by the scenario.
 pub fn load_vessel(rao: &RaoSource) -> Result<Vessel, String> {
     match rao {
-        RaoSource::Builtin => Ok(Vessel::Builtin(BuiltinVessel::new())),
+        RaoSource::Builtin => Ok(Vessel::Builtin(BuiltinVessel::new().into())),
         RaoSource::Wamit(path) => RaoTable::from_file(path)
             .map(Vessel::Wamit)
             .map_err(|e| format!("vessel.rao: {e}")),
