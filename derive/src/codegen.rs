@@ -195,6 +195,21 @@ fn function(
                 (mt, quote! { #c(&[#(#results),*]) })
             }
         }
+        Ret::MatrixAndVector => {
+            let (m, v) = results.split_at(ctx.n * ctx.n);
+            let (cm, cv) = (constructor(ctx.n, false), constructor(ctx.n, true));
+            if ctx.n <= 6 {
+                (
+                    quote! { (#mt, #vt) },
+                    quote! { (#cm(#(#m),*), #cv(#(#v),*)) },
+                )
+            } else {
+                (
+                    quote! { (#mt, #vt) },
+                    quote! { (#cm(&[#(#m),*]), #cv(&[#(#v),*])) },
+                )
+            }
+        }
     };
     let doc_lines: Vec<TokenStream> = doc
         .lines()
@@ -228,6 +243,7 @@ enum Ret {
     Scalar,
     Vector,
     Matrix,
+    MatrixAndVector,
 }
 
 fn outputs_of(label: &str, exprs: &[Expr]) -> Vec<Output> {
@@ -344,6 +360,18 @@ pub fn emit_system(sys: &System, eom: &EquationsOfMotion) -> Module {
             Ret::Vector,
         ));
     }
+    // M and c together: one set of sines and cosines and shared products, for simulators.
+    let mut mc_out = m_out.clone();
+    mc_out.extend(outputs_of("c", &eom.bias));
+    fns.push(function(
+        &ctx,
+        "mass_matrix_and_bias",
+        "M and c together, as [`mass_matrix`] and [`bias`] compute them, with the sines, \
+         cosines and products they share computed once.",
+        all,
+        &mc_out,
+        Ret::MatrixAndVector,
+    ));
     let t_doc = formula_doc(
         "The kinetic energy T of eq. (10), in J, in the inertial frame.",
         &["T".to_string()],
@@ -492,13 +520,13 @@ fn module_tokens(
                 pub struct Inputs { #(#input_fields),* }
             },
             quote! { p: &Params, q: &#vt, q_d: &#vt, s: &ShipMotion, u: &Inputs },
-            quote! { generalized_forces(u) - bias(p, q, q_d, s) },
+            quote! { generalized_forces(u) - c },
         )
     } else {
         (
             quote! {},
             quote! { p: &Params, q: &#vt, q_d: &#vt, s: &ShipMotion },
-            quote! { -bias(p, q, q_d, s) },
+            quote! { -c },
         )
     };
     let _ = eom;
@@ -535,7 +563,7 @@ fn module_tokens(
         #[doc = #accel_doc]
         pub fn accelerations(#accel_sig) -> Result<#vt, EomError> {
             crate::check_finite(&[#(#checks),*])?;
-            let m = mass_matrix(p, q, s);
+            let (m, c) = mass_matrix_and_bias(p, q, q_d, s);
             let rhs = #rhs;
             crate::solve_mass_matrix(m, rhs, MODEL)
         }

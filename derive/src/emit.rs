@@ -6,9 +6,11 @@ use std::collections::{BTreeMap, HashMap};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
+use crate::compact::compact;
 use crate::expr::{Expr, Node};
 use crate::factor::horner;
 use crate::rational::Rational;
+use crate::trig::simplify;
 
 /// Operation counts of emitted code.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -105,14 +107,43 @@ pub struct Body {
 /// Options of [`lower`].
 #[derive(Clone, Copy, Debug)]
 pub struct Lowering {
+    /// Recombine products of sines and cosines into functions of angle sums and differences
+    /// (see [`crate::compact`]); each such function is computed once from the sines and
+    /// cosines of the single angles, so no sin/cos call is added.
+    pub compact: bool,
     /// Factor each output with the greedy Horner scheme before CSE.
     pub factor: bool,
 }
 
 impl Default for Lowering {
     fn default() -> Self {
-        Lowering { factor: true }
+        Lowering {
+            compact: true,
+            factor: true,
+        }
     }
+}
+
+/// The name of an angle combination: `delta - psi` gives `delta_m_psi`.
+fn angle_name(arg: Expr) -> Option<String> {
+    let mut name = String::new();
+    for (i, (t, c)) in arg.terms().into_iter().enumerate() {
+        let s = t.as_symbol()?;
+        if !c.is_integer() {
+            return None;
+        }
+        if i > 0 {
+            name.push_str(if c.is_negative() { "_m_" } else { "_p_" });
+        } else if c.is_negative() {
+            name.push_str("m_");
+        }
+        let n = c.numer().abs();
+        if n != 1 {
+            name.push_str(&n.to_string());
+        }
+        name.push_str(&s.ident());
+    }
+    Some(name)
 }
 
 /// Lower outputs to Rust: factor, find shared subexpressions, name them, emit tokens.
@@ -124,7 +155,14 @@ impl Default for Lowering {
 pub fn lower(outputs: &[Output], opts: Lowering) -> Body {
     let exprs: Vec<Expr> = outputs
         .iter()
-        .map(|o| if opts.factor { horner(o.expr) } else { o.expr })
+        .map(|o| {
+            let e = if opts.compact {
+                compact(o.expr)
+            } else {
+                o.expr
+            };
+            if opts.factor { horner(e) } else { e }
+        })
         .collect();
     // Reference counts over the DAG of all outputs.
     let mut refs: HashMap<Expr, usize> = HashMap::new();
@@ -140,11 +178,35 @@ pub fn lower(outputs: &[Output], opts: Lowering) -> Body {
     let mut lets = Vec::new();
     let mut ops = OpCount::default();
     let mut symbols = Vec::new();
+    // Sines and cosines of angle combinations, expanded into the single angles' atoms.
+    let mut combos: Vec<(Expr, String, Expr)> = Vec::new();
+    let mut combo_nodes: Vec<Expr> = Vec::new();
+    for &e in &order {
+        if let Node::Sin(a) | Node::Cos(a) = &*e.node()
+            && a.as_symbol().is_none()
+            && let Some(n) = angle_name(*a)
+        {
+            let f = if matches!(&*e.node(), Node::Sin(_)) {
+                "s"
+            } else {
+                "c"
+            };
+            let expansion = horner(simplify(e));
+            combos.push((e, format!("{f}_{n}"), expansion));
+            let mut seen = std::collections::HashSet::new();
+            post_order(expansion, &mut seen, &mut combo_nodes);
+        }
+    }
+    combos.sort_by(|a, b| a.1.cmp(&b.1));
     // Trig atoms of symbols, grouped per angle.
     let mut angles: BTreeMap<String, (Expr, bool, bool)> = BTreeMap::new();
-    for &e in &order {
+    for &e in order.iter().chain(&combo_nodes) {
         match &*e.node() {
-            Node::Sym(_) => symbols.push(e),
+            Node::Sym(_) => {
+                if !symbols.contains(&e) {
+                    symbols.push(e)
+                }
+            }
             Node::Sin(a) | Node::Cos(a) if a.as_symbol().is_some() => {
                 let id = a.as_symbol().expect("symbol").ident();
                 let entry = angles.entry(id.clone()).or_insert((*a, false, false));
@@ -180,6 +242,13 @@ pub fn lower(outputs: &[Output], opts: Lowering) -> Body {
             (false, false) => {}
         }
     }
+    for (node, name, expansion) in &combos {
+        let (tokens, _) = tokens_of(*expansion, &names, true);
+        let ident = format_ident!("{}", name);
+        lets.push(quote! { let #ident = #tokens; });
+        ops.plus(unshared_ops(*expansion, &names));
+        names.insert(*node, name.clone());
+    }
     // Name shared compound nodes in the order the outputs first need them (post-order).
     let mut counters: HashMap<String, usize> = HashMap::new();
     let mut results = Vec::new();
@@ -187,7 +256,7 @@ pub fn lower(outputs: &[Output], opts: Lowering) -> Body {
         let mut stack_order = Vec::new();
         post_order(e, &mut std::collections::HashSet::new(), &mut stack_order);
         for n in stack_order {
-            if names.contains_key(&n) || !is_compound(n) || refs[&n] < 2 {
+            if names.contains_key(&n) || !is_compound(n) || refs.get(&n).copied().unwrap_or(0) < 2 {
                 continue;
             }
             let k = counters.entry(o.label.clone()).or_insert(0);
@@ -228,6 +297,14 @@ fn count_refs(e: Expr, refs: &mut HashMap<Expr, usize>, order: &mut Vec<Expr>) {
         return;
     }
     order.push(e);
+    // A sine or cosine of an angle combination is computed from the single angles' atoms:
+    // its argument is not evaluated, so it is not counted as a use.
+    if let Node::Sin(a) | Node::Cos(a) = &*e.node()
+        && a.as_symbol().is_none()
+        && angle_name(*a).is_some()
+    {
+        return;
+    }
     for c in e.children() {
         count_refs(c, refs, order);
     }

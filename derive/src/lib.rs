@@ -15,12 +15,14 @@ pub use expr::{Expr, Node, Symbol, SymbolKind, arena_len};
 pub use rational::Rational;
 pub use trig::{equivalent, simplify};
 mod codegen;
+mod compact;
 mod emit;
 mod factor;
 mod lagrange;
 mod system;
 
 pub use codegen::{FunctionStats, HEADER, Module, emit_root, emit_system};
+pub use compact::compact;
 pub use emit::{Body, Lowering, OpCount, Output, format_file, lower, tree_ops};
 pub use factor::horner;
 pub use lagrange::{

@@ -3,7 +3,9 @@
 
 use std::collections::HashMap;
 
-use derive::{Expr, Lowering, Output, SymbolKind, diff, dt, eval, horner, lower, simplify};
+use derive::{
+    Expr, Lowering, Output, SymbolKind, compact, diff, dt, eval, horner, lower, simplify,
+};
 use proptest::prelude::*;
 
 const NAMES: [&str; 4] = ["a", "b", "theta", "phi"];
@@ -194,6 +196,9 @@ proptest! {
         prop_assert!(close(v, vs, scale), "{e} = {v} but simplified {s} = {vs}");
         let h = horner(s);
         prop_assert!(close(v, value_at(h, &x), scale), "horner changed the value of {s}");
+        let c = compact(s);
+        prop_assert!(close(v, value_at(c, &x), scale), "compact changed the value of {s}: {c}");
+        prop_assert_eq!(simplify(c), s, "compact form has a different normal form");
     }
 
     #[test]

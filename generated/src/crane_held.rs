@@ -87,32 +87,31 @@ pub fn bias(
     let (s_phi, c_phi) = phi.sin_cos();
     let (s_psi, c_psi) = psi.sin_cos();
     let (s_theta, c_theta) = theta.sin_cos();
+    let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
+    let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
     let c1_0 = phi_dd * c_phi;
     let c1_1 = phi_dd * s_phi;
-    let c1_2 = phi_d.powi(2);
-    let c1_3 = psi_d.powi(2);
-    let c1_4 = c1_2 + c1_3;
-    let c1_5 = c1_4 * c_phi;
-    let c1_6 = x * psi_dd;
-    let c1_7 = h * (-c1_1 - c1_5) - c1_6 + y * (c1_0 + (-c1_2 - c1_3) * s_phi);
-    let c1_8 = x * psi_d;
-    let c1_9 = h * s_phi;
-    let c1_10 = y * c_phi;
-    let c1_11 = psi_dd * (h * c_phi + y * s_phi);
-    let c1_12 = psi_d * (c1_8 + phi_d * (2.0 * c1_9 - 2.0 * c1_10)) - c1_11;
-    let c1_13 = g + z_dd + c1_7 * c_psi + c1_12 * s_psi;
+    let c1_2 = g + z_dd;
+    let c1_3 = phi_d.powi(2);
+    let c1_4 = psi_d.powi(2);
+    let c1_5 = h * (-c1_1 - (c1_3 + c1_4) * c_phi) - x * psi_dd
+        + y * (c1_0 + (-c1_3 - c1_4) * s_phi);
+    let c1_6 = x * psi_d;
+    let c1_7 = h * s_phi;
+    let c1_8 = y * c_phi;
+    let c1_9 = psi_dd * (h * c_phi + y * s_phi);
     Vector2::new(
         l * m_p
             * ((h * (phi_d.powi(2) * s_phi - c1_0) - y * (phi_d.powi(2) * c_phi + c1_1))
                 * c_theta
-                + (l * delta_d.powi(2) * c_theta + c1_13 * c_delta
-                    + (c1_7 * s_psi
-                        + (psi_d * (phi_d * (2.0 * c1_10 - 2.0 * c1_9) - c1_8) + c1_11)
-                            * c_psi) * s_delta) * s_theta),
+                + (l * delta_d.powi(2) * c_theta + c1_2 * c_delta + c1_5 * c_delta_m_psi
+                    + (psi_d * (phi_d * (2.0 * c1_8 - 2.0 * c1_7) - c1_6) + c1_9)
+                        * s_delta_m_psi) * s_theta),
         l * m_p
-            * (c1_13 * s_delta - 2.0 * l * delta_d * theta_d * s_theta
-                + ((h * (c1_1 + c1_5) + c1_6 + y * (c1_4 * s_phi - c1_0)) * s_psi
-                    + c1_12 * c_psi) * c_delta) * c_theta,
+            * (c1_2 * s_delta - 2.0 * l * delta_d * theta_d * s_theta
+                + c1_5 * s_delta_m_psi
+                + (psi_d * (c1_6 + phi_d * (2.0 * c1_7 - 2.0 * c1_8)) - c1_9)
+                    * c_delta_m_psi) * c_theta,
     )
 }
 /// The part of c quadratic in the generalized velocities (Coriolis and centrifugal terms), at the ship's current attitude.
@@ -184,32 +183,88 @@ pub fn ship_excitation(
     let (s_phi, c_phi) = phi.sin_cos();
     let (s_psi, c_psi) = psi.sin_cos();
     let (s_theta, c_theta) = theta.sin_cos();
+    let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
+    let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
     let c1_0 = phi_dd * c_phi;
     let c1_1 = phi_dd * s_phi;
     let c1_2 = phi_d.powi(2);
     let c1_3 = psi_d.powi(2);
-    let c1_4 = c1_2 + c1_3;
-    let c1_5 = c1_4 * c_phi;
-    let c1_6 = x * psi_dd;
-    let c1_7 = h * (-c1_1 - c1_5) - c1_6 + y * (c1_0 + (-c1_2 - c1_3) * s_phi);
-    let c1_8 = x * psi_d;
-    let c1_9 = h * s_phi;
-    let c1_10 = y * c_phi;
-    let c1_11 = psi_dd * (h * c_phi + y * s_phi);
-    let c1_12 = psi_d * (c1_8 + phi_d * (2.0 * c1_9 - 2.0 * c1_10)) - c1_11;
-    let c1_13 = z_dd + c1_7 * c_psi + c1_12 * s_psi;
+    let c1_4 = h * (-c1_1 - (c1_2 + c1_3) * c_phi) - x * psi_dd
+        + y * (c1_0 + (-c1_2 - c1_3) * s_phi);
+    let c1_5 = x * psi_d;
+    let c1_6 = h * s_phi;
+    let c1_7 = y * c_phi;
+    let c1_8 = psi_dd * (h * c_phi + y * s_phi);
     Vector2::new(
         l * m_p
             * ((h * (phi_d.powi(2) * s_phi - c1_0) - y * (phi_d.powi(2) * c_phi + c1_1))
                 * c_theta
-                + (c1_13 * c_delta
-                    + (c1_7 * s_psi
-                        + (psi_d * (phi_d * (2.0 * c1_10 - 2.0 * c1_9) - c1_8) + c1_11)
-                            * c_psi) * s_delta) * s_theta),
+                + (z_dd * c_delta + c1_4 * c_delta_m_psi
+                    + (psi_d * (phi_d * (2.0 * c1_7 - 2.0 * c1_6) - c1_5) + c1_8)
+                        * s_delta_m_psi) * s_theta),
         l * m_p
-            * (c1_13 * s_delta
-                + ((h * (c1_1 + c1_5) + c1_6 + y * (c1_4 * s_phi - c1_0)) * s_psi
-                    + c1_12 * c_psi) * c_delta) * c_theta,
+            * (z_dd * s_delta + c1_4 * s_delta_m_psi
+                + (psi_d * (c1_5 + phi_d * (2.0 * c1_6 - 2.0 * c1_7)) - c1_8)
+                    * c_delta_m_psi) * c_theta,
+    )
+}
+/// M and c together, as [`mass_matrix`] and [`bias`] compute them, with the sines, cosines and products they share computed once.
+pub fn mass_matrix_and_bias(
+    p: &Params,
+    q: &Vector2<f64>,
+    q_d: &Vector2<f64>,
+    s: &ShipMotion,
+) -> (Matrix2<f64>, Vector2<f64>) {
+    let g = p.g;
+    let h = p.h;
+    let l = p.l;
+    let m_p = p.m_p;
+    let x = p.x;
+    let y = p.y;
+    let delta = q[1];
+    let delta_d = q_d[1];
+    let theta = q[0];
+    let theta_d = q_d[0];
+    let phi = s.phi;
+    let phi_d = s.phi_d;
+    let phi_dd = s.phi_dd;
+    let psi = s.psi;
+    let psi_d = s.psi_d;
+    let psi_dd = s.psi_dd;
+    let z_dd = s.z_dd;
+    let (s_delta, c_delta) = delta.sin_cos();
+    let (s_phi, c_phi) = phi.sin_cos();
+    let (s_psi, c_psi) = psi.sin_cos();
+    let (s_theta, c_theta) = theta.sin_cos();
+    let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
+    let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
+    let c1_0 = phi_dd * c_phi;
+    let c1_1 = phi_dd * s_phi;
+    let c1_2 = g + z_dd;
+    let c1_3 = phi_d.powi(2);
+    let c1_4 = psi_d.powi(2);
+    let c1_5 = h * (-c1_1 - (c1_3 + c1_4) * c_phi) - x * psi_dd
+        + y * (c1_0 + (-c1_3 - c1_4) * s_phi);
+    let c1_6 = x * psi_d;
+    let c1_7 = h * s_phi;
+    let c1_8 = y * c_phi;
+    let c1_9 = psi_dd * (h * c_phi + y * s_phi);
+    (
+        Matrix2::new(l.powi(2) * m_p, 0.0, 0.0, l.powi(2) * m_p * c_theta.powi(2)),
+        Vector2::new(
+            l * m_p
+                * ((h * (phi_d.powi(2) * s_phi - c1_0)
+                    - y * (phi_d.powi(2) * c_phi + c1_1)) * c_theta
+                    + (l * delta_d.powi(2) * c_theta + c1_2 * c_delta
+                        + c1_5 * c_delta_m_psi
+                        + (psi_d * (phi_d * (2.0 * c1_8 - 2.0 * c1_7) - c1_6) + c1_9)
+                            * s_delta_m_psi) * s_theta),
+            l * m_p
+                * (c1_2 * s_delta - 2.0 * l * delta_d * theta_d * s_theta
+                    + c1_5 * s_delta_m_psi
+                    + (psi_d * (c1_6 + phi_d * (2.0 * c1_7 - 2.0 * c1_8)) - c1_9)
+                        * c_delta_m_psi) * c_theta,
+        ),
     )
 }
 /// The kinetic energy T of eq. (10), in J, in the inertial frame.
@@ -242,40 +297,33 @@ pub fn kinetic_energy(
     let (s_phi, c_phi) = phi.sin_cos();
     let (s_psi, c_psi) = psi.sin_cos();
     let (s_theta, c_theta) = theta.sin_cos();
-    let t_0 = s_delta * c_psi;
-    let t_1 = s_psi * c_delta;
-    let t_2 = x * s_psi;
-    let t_3 = h * c_phi;
-    let t_4 = y * s_phi;
-    let t_5 = x * c_psi;
-    let t_6 = t_3 + t_4;
-    let t_7 = t_6 * s_psi;
-    let t_8 = s_delta * s_psi + c_delta * c_psi;
-    let t_9 = phi_d
+    let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
+    let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
+    let t_0 = y * c_phi - h * s_phi;
+    let t_1 = h * c_phi;
+    let t_2 = y * s_phi;
+    let t_3 = t_1 + t_2;
+    let t_4 = phi_d
         * (h * (0.5 * h * phi_d - z_d * s_phi * c_psi)
             + y * (0.5 * y * phi_d + z_d * c_phi * c_psi));
-    let t_10 = psi_d
-        * (h * (x * phi_d * s_phi + (0.5 * h * psi_d * c_phi - z_d * s_psi) * c_phi)
-            + x * (0.5 * x * psi_d - z_d * c_psi)
-            + y
-                * (psi_d * (h * s_phi * c_phi + y * (0.5 - 0.5 * c_phi.powi(2)))
-                    - x * phi_d * c_phi - z_d * s_phi * s_psi));
-    let t_11 = z_d.powi(2);
+    let t_5 = z_d * s_psi;
+    let t_6 = psi_d
+        * (h * (x * phi_d * s_phi + (psi_d * (0.5 * t_1 + t_2) - t_5) * c_phi)
+            + x * (0.5 * x * psi_d - y * phi_d * c_phi - z_d * c_psi)
+            + y * (0.5 * y * psi_d * s_phi - t_5) * s_phi);
+    let t_7 = z_d.powi(2);
     m_p
         * (l
             * (delta_d
-                * (0.5 * l * delta_d * c_theta
-                    + phi_d * (h * (t_1 - t_0) * s_phi + y * (t_0 - t_1) * c_phi)
-                    + psi_d
-                        * ((t_2 + (-t_3 - t_4) * c_psi) * c_delta
-                            + (-t_5 - t_7) * s_delta) + z_d * s_delta) * c_theta
+                * (0.5 * l * delta_d * c_theta + phi_d * t_0 * s_delta_m_psi
+                    + psi_d * (-x * s_delta_m_psi - t_3 * c_delta_m_psi) + z_d * s_delta)
+                * c_theta
                 + theta_d
-                    * (0.5 * l * theta_d - phi_d * t_6 * c_theta
-                        + (phi_d * (y * t_8 * c_phi - h * t_8 * s_phi)
-                            + psi_d
-                                * ((t_6 * c_psi - t_2) * s_delta - (t_5 + t_7) * c_delta)
-                            + z_d * c_delta) * s_theta)) + t_9 + t_10 + 0.5 * t_11)
-        + m_t * (t_9 + t_10 + 0.5 * t_11)
+                    * (0.5 * l * theta_d - phi_d * t_3 * c_theta
+                        + (phi_d * t_0 * c_delta_m_psi
+                            + psi_d * (t_3 * s_delta_m_psi - x * c_delta_m_psi)
+                            + z_d * c_delta) * s_theta)) + t_4 + t_6 + 0.5 * t_7)
+        + m_t * (t_4 + t_6 + 0.5 * t_7)
 }
 /// The potential energy U of eq. (11), in J, zero at the mean free surface.
 ///
@@ -336,7 +384,7 @@ pub fn accelerations(
             ("psi_dd", s.psi_dd),
         ],
     )?;
-    let m = mass_matrix(p, q, s);
-    let rhs = -bias(p, q, q_d, s);
+    let (m, c) = mass_matrix_and_bias(p, q, q_d, s);
+    let rhs = -c;
     crate::solve_mass_matrix(m, rhs, MODEL)
 }
