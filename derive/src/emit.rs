@@ -202,11 +202,7 @@ pub fn lower(outputs: &[Output], opts: Lowering) -> Body {
     let mut angles: BTreeMap<String, (Expr, bool, bool)> = BTreeMap::new();
     for &e in order.iter().chain(&combo_nodes) {
         match &*e.node() {
-            Node::Sym(_) => {
-                if !symbols.contains(&e) {
-                    symbols.push(e)
-                }
-            }
+            Node::Sym(_) if !symbols.contains(&e) => symbols.push(e),
             Node::Sin(a) | Node::Cos(a) if a.as_symbol().is_some() => {
                 let id = a.as_symbol().expect("symbol").ident();
                 let entry = angles.entry(id.clone()).or_insert((*a, false, false));
