@@ -12,6 +12,7 @@ pub mod ours;
 pub mod peer;
 pub mod peer_report;
 pub mod samples;
+pub mod scaling;
 pub mod timing;
 
 /// How to produce the CasADi peer, printed when it is missing.
