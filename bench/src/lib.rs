@@ -3,7 +3,7 @@
 //! The peer is CasADi's generated C for the same M and c (see `peer/casadi_crane.py`),
 //! compiled by `build.rs` when `peer/out/crane_casadi.c` exists (`cfg(peer_casadi)`).
 //! The binaries are `eom` (M + c and accelerations, ns per call) and `derive_scaling`
-//! (derive + emit time for a chain of K links; only the peer side so far).
+//! (derive + emit time for a chain of K links, ours beside the peers).
 
 pub mod checks;
 pub mod eom;
