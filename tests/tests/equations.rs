@@ -289,6 +289,23 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(500))]
 
     #[test]
+    fn mass_matrix_and_bias_together_are_the_same(c in case()) {
+        let (m, b) = crane::mass_matrix_and_bias(&c.p, &c.q, &c.q_d, &c.s);
+        let m1 = crane::mass_matrix(&c.p, &c.q, &c.s);
+        let b1 = crane::bias(&c.p, &c.q, &c.q_d, &c.s);
+        for i in 0..3 {
+            prop_assert!(rounding_units(&m.column(i).into_owned(), &m1.column(i).into_owned(), &[]) <= ROUNDING_UNITS);
+        }
+        prop_assert!(rounding_units(&b, &b1, &[]) <= ROUNDING_UNITS, "{b:?} vs {b1:?}");
+        let hp = held(&c.p, c.q[0]);
+        let (q2, qd2) = (Vector2::new(c.q[1], c.q[2]), Vector2::new(c.q_d[1], c.q_d[2]));
+        let (m, b) = crane_held::mass_matrix_and_bias(&hp, &q2, &qd2, &c.s);
+        prop_assert_eq!(m, crane_held::mass_matrix(&hp, &q2, &c.s));
+        let b1 = crane_held::bias(&hp, &q2, &qd2, &c.s);
+        prop_assert!((b - b1).amax() <= 32.0 * f64::EPSILON * (b.amax() + b1.amax()), "{b:?} vs {b1:?}");
+    }
+
+    #[test]
     fn mass_matrix_is_symmetric_positive_definite_and_the_oracles(c in case()) {
         let m: Matrix3<f64> = crane::mass_matrix(&c.p, &c.q, &c.s);
         check_spd(&m)?;
@@ -503,6 +520,26 @@ fn corruptions() -> Vec<Corruption> {
             with(c, |p| p.excitation[2] = 0.0)
         }),
         ("force sign flipped", |c| with(c, |p| p.f = -p.f)),
+        // single terms of the generated c (as its doc comment lists them)
+        ("term m_p z_dd sin(phi) cos(psi) of row 0 flipped", |c| {
+            let t = c.p.m_p * c.s.z_dd * c.s.phi.sin() * c.s.psi.cos();
+            with(c, |p| p.excitation[0] -= 2.0 * t)
+        }),
+        (
+            "term 2 l m_p y_d phi_d sin(phi) cos(theta) of row 1 dropped",
+            |c| {
+                let t = 2.0 * c.p.l * c.p.m_p * c.q_d[0] * c.s.phi_d * c.s.phi.sin() * c.q[1].cos();
+                with(c, |p| p.excitation[1] += t)
+            },
+        ),
+        (
+            "term l m_p x psi_dd sin(psi) cos(delta) cos(theta) of row 2 flipped",
+            |c| {
+                let (p_, q) = (&c.p, &c.q);
+                let t = p_.l * p_.m_p * p_.x * c.s.psi_dd * c.s.psi.sin() * q[2].cos() * q[1].cos();
+                with(c, |p| p.excitation[2] -= 2.0 * t)
+            },
+        ),
     ]
 }
 
