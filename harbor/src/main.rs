@@ -5,11 +5,11 @@ use std::process::ExitCode;
 
 mod cli {
     pub mod common;
-    pub mod paper;
-    pub mod sweep;
     pub mod measured;
+    pub mod paper;
     pub mod ship_stats;
     pub mod simulate;
+    pub mod sweep;
 }
 
 #[derive(Parser)]

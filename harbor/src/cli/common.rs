@@ -13,7 +13,7 @@ pub struct ScenarioArgs {
     #[arg(long, value_name = "FILE")]
     pub rao: Option<PathBuf>,
     /// Significant wave height H_1/3 (m).
-    #[arg(long, value_name = "H")]
+    #[arg(long, value_name = "H", allow_negative_numbers = true)]
     pub hs: Option<f64>,
     /// Mean wave period T1 (s).
     #[arg(long, value_name = "T", conflicts_with = "tp")]
@@ -25,7 +25,7 @@ pub struct ScenarioArgs {
     #[arg(long, value_name = "N")]
     pub components: Option<usize>,
     /// Simulated time (s).
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub duration: Option<f64>,
 }
 

@@ -48,7 +48,10 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
         output::write_text(&dir.join("sway.csv"), &output::csv(&record))?;
         output::sway_figure(
             &dir.join("measured_sway"),
-            &format!("Held trolley on the measured motion {}", args.motion.display()),
+            &format!(
+                "Held trolley on the measured motion {}",
+                args.motion.display()
+            ),
             &record,
         )?;
         let json = serde_json::json!({

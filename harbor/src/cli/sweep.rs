@@ -32,7 +32,11 @@ const QUANTITIES: [&str; 4] = ["theta", "delta", "phi", "psi"];
 pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     let n_head = 360.0 / args.step_deg;
     if !(args.step_deg > 0.0 && (n_head - n_head.round()).abs() < 1e-9 && n_head <= 3600.0) {
-        return Err(format!("--step-deg {}: must divide 360 (at least 0.1)", args.step_deg).into());
+        return Err(format!(
+            "--step-deg {}: must divide 360 (at least 0.1)",
+            args.step_deg
+        )
+        .into());
     }
     if !(1..=1000).contains(&args.seeds) {
         return Err(format!("--seeds {}: expected 1 to 1000", args.seeds).into());
@@ -88,9 +92,14 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
         .map(|(i, _)| i)
         .ok_or("no headings")?;
     output::ensure_dir(&args.out)?;
-    let mut csv = String::from("heading_deg,seed,rms_theta_deg,rms_delta_deg,rms_roll_deg,rms_pitch_deg\n");
+    let mut csv =
+        String::from("heading_deg,seed,rms_theta_deg,rms_delta_deg,rms_roll_deg,rms_pitch_deg\n");
     for (&(i, seed), r) in jobs.iter().zip(&results) {
-        let _ = writeln!(csv, "{},{seed},{},{},{},{}", headings[i], r[0], r[1], r[2], r[3]);
+        let _ = writeln!(
+            csv,
+            "{},{seed},{},{},{},{}",
+            headings[i], r[0], r[1], r[2], r[3]
+        );
     }
     output::write_text(&args.out.join("sweep.csv"), &csv)?;
     let series = |k: usize| mean.iter().map(|m| m[k]).collect::<Vec<_>>();
@@ -98,15 +107,27 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
         (
             "RMS sway (deg)".to_string(),
             vec![
-                Curve { label: "longitudinal theta".into(), values: series(0) },
-                Curve { label: "lateral delta".into(), values: series(1) },
+                Curve {
+                    label: "longitudinal theta".into(),
+                    values: series(0),
+                },
+                Curve {
+                    label: "lateral delta".into(),
+                    values: series(1),
+                },
             ],
         ),
         (
             "RMS ship motion (deg)".to_string(),
             vec![
-                Curve { label: "roll phi".into(), values: series(2) },
-                Curve { label: "pitch psi".into(), values: series(3) },
+                Curve {
+                    label: "roll phi".into(),
+                    values: series(2),
+                },
+                Curve {
+                    label: "pitch psi".into(),
+                    values: series(3),
+                },
             ],
         ),
     ];
@@ -116,7 +137,11 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     );
     plot::write(
         &args.out.join("sweep_polar"),
-        &Polar { title: &title, headings_deg: &headings, charts: &charts },
+        &Polar {
+            title: &title,
+            headings_deg: &headings,
+            charts: &charts,
+        },
     )?;
     let json = serde_json::json!({
         "seeds": args.seeds,

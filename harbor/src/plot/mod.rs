@@ -82,9 +82,7 @@ where
     DB::ErrorType: 'static,
 {
     root.fill(&WHITE).map_err(perr("fill"))?;
-    let root = root
-        .titled(title, (FONT, 22))
-        .map_err(perr("title"))?;
+    let root = root.titled(title, (FONT, 22)).map_err(perr("title"))?;
     let areas = root.split_evenly((panels.len(), 1));
     let (t0, t1) = (
         t.first().copied().unwrap_or(0.0),
@@ -225,7 +223,12 @@ impl Figure for Polar<'_> {
             // Square plotting area, so that circles are round.
             let (w, h) = area.dim_in_pixel();
             let side = w.min(h.saturating_sub(30));
-            let area = area.margin(0, h.saturating_sub(side + 30), (w - side) / 2, (w - side) / 2);
+            let area = area.margin(
+                0,
+                h.saturating_sub(side + 30),
+                (w - side) / 2,
+                (w - side) / 2,
+            );
             let mut chart = ChartBuilder::on(&area)
                 .margin(12)
                 .caption(name.as_str(), (FONT, 17))
@@ -247,7 +250,7 @@ impl Figure for Polar<'_> {
                     .map_err(perr("ring"))?;
                 chart
                     .draw_series(std::iter::once(Text::new(
-                        format!("{}", trim(r)),
+                        trim(r),
                         (r * 0.05, r),
                         (FONT, 12),
                     )))
@@ -283,7 +286,10 @@ impl Figure for Polar<'_> {
                     pts.push(p);
                 }
                 chart
-                    .draw_series(std::iter::once(PathElement::new(pts, color.stroke_width(2))))
+                    .draw_series(std::iter::once(PathElement::new(
+                        pts,
+                        color.stroke_width(2),
+                    )))
                     .map_err(perr("polar curve"))?
                     .label(c.label.as_str())
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color));

@@ -59,7 +59,11 @@ pub fn parse_csv(text: &str, name: &str) -> Result<Measured, String> {
                 .ok()
                 .filter(|x| x.is_finite())
                 .ok_or_else(|| {
-                    format!("{name}:{}: {} = {v:?} is not a finite number", i + 1, cols[k])
+                    format!(
+                        "{name}:{}: {} = {v:?} is not a finite number",
+                        i + 1,
+                        cols[k]
+                    )
                 })?;
         }
         if let Some(&last) = t.last()
@@ -102,9 +106,15 @@ pub fn parse_csv(text: &str, name: &str) -> Result<Measured, String> {
 
 /// The motion with its derivatives estimated by `smoother`.
 pub fn estimate(m: &Measured, smoother: &SavitzkyGolay) -> Result<Tabulated, String> {
-    let sz = smoother.smooth(&m.z, m.dt).map_err(|e| format!("heave: {e}"))?;
-    let sr = smoother.smooth(&m.phi, m.dt).map_err(|e| format!("roll: {e}"))?;
-    let sp = smoother.smooth(&m.psi, m.dt).map_err(|e| format!("pitch: {e}"))?;
+    let sz = smoother
+        .smooth(&m.z, m.dt)
+        .map_err(|e| format!("heave: {e}"))?;
+    let sr = smoother
+        .smooth(&m.phi, m.dt)
+        .map_err(|e| format!("roll: {e}"))?;
+    let sp = smoother
+        .smooth(&m.psi, m.dt)
+        .map_err(|e| format!("pitch: {e}"))?;
     let samples = (0..m.z.len())
         .map(|i| MotionSample {
             heave: [sz.value[i], sz.rate[i], sz.accel[i]],

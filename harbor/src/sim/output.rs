@@ -63,7 +63,10 @@ pub fn summary_json(stats: &[Stat]) -> serde_json::Value {
 
 /// The summary as a plain-text table.
 pub fn summary_table(stats: &[Stat]) -> String {
-    let mut s = format!("{:<9} {:>6} {:>12} {:>12}\n", "quantity", "unit", "RMS", "max |.|");
+    let mut s = format!(
+        "{:<9} {:>6} {:>12} {:>12}\n",
+        "quantity", "unit", "RMS", "max |.|"
+    );
     for st in stats {
         let _ = writeln!(
             s,

@@ -95,14 +95,18 @@ fn combined(cases: &[Case], sea: &str, seed: u64) -> f64 {
 pub fn observations(cases: &[Case], seeds: &[u64]) -> Vec<Observation> {
     type Check = fn(&[Case], u64) -> bool;
     let checks: [(&str, &str, Check); 5] = [
-        ("(i) roll", "roll largest in beam sea, smallest in heading sea", |c, s| {
-            let (b, q, h) = (
-                rms(c, "beam", s, "phi"),
-                rms(c, "quartering", s, "phi"),
-                rms(c, "heading", s, "phi"),
-            );
-            b > q && q > h
-        }),
+        (
+            "(i) roll",
+            "roll largest in beam sea, smallest in heading sea",
+            |c, s| {
+                let (b, q, h) = (
+                    rms(c, "beam", s, "phi"),
+                    rms(c, "quartering", s, "phi"),
+                    rms(c, "heading", s, "phi"),
+                );
+                b > q && q > h
+            },
+        ),
         ("(i) pitch", "pitch largest in heading sea", |c, s| {
             let h = rms(c, "heading", s, "psi");
             h > rms(c, "beam", s, "psi") && h > rms(c, "quartering", s, "psi")

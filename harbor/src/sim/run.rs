@@ -197,7 +197,11 @@ impl<E: CraneEquations, M: MotionInput> OdeSystem<6> for CraneSystem<'_, E, M> {
                 .map(|a| [0.0, a[0], a[1]]),
         }
         .map_err(ModelError)?;
-        let y_d = if self.law == TrolleyLaw::Held { 0.0 } else { x[3] };
+        let y_d = if self.law == TrolleyLaw::Held {
+            0.0
+        } else {
+            x[3]
+        };
         Ok([y_d, x[4], x[5], acc[0], acc[1], acc[2]])
     }
 

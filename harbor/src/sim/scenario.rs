@@ -18,7 +18,8 @@ pub fn load_vessel(rao: &RaoSource) -> Result<Vessel, String> {
 
 /// The ship motion of the scenario's sea on `vessel`.
 pub fn ship_motion(sc: &Scenario, vessel: &Vessel) -> Result<ShipMotionSource, String> {
-    let spectrum = Spectrum::ittc(sc.sea.hs, sc.sea.mean_period()).map_err(|e| format!("sea: {e}"))?;
+    let spectrum =
+        Spectrum::ittc(sc.sea.hs, sc.sea.mean_period()).map_err(|e| format!("sea: {e}"))?;
     let mut spec = SeaSpec::new(spectrum, sc.sea.heading, sc.sea.seed);
     spec.components = sc.sea.components;
     let waves = WaveField::generate(&spec).map_err(|e| format!("sea: {e}"))?;
@@ -77,8 +78,10 @@ pub fn run_on<E: CraneEquations>(
     motion: &ShipMotionSource,
 ) -> Result<Record, RunError> {
     let dt = sc.output.interval;
-    let n = ode::output_count(0.0, sc.simulation.duration, dt)
-        .map_err(|m| RunError { t: None, message: m })?;
+    let n = ode::output_count(0.0, sc.simulation.duration, dt).map_err(|m| RunError {
+        t: None,
+        message: m,
+    })?;
     let x0 = initial_state(sc);
     let law = trolley_law(sc);
     let m = method(sc);
@@ -132,7 +135,11 @@ pub fn summarize(record: &Record) -> Vec<Stat> {
         .iter()
         .enumerate()
         .map(|(k, &(name, unit, deg))| {
-            let scale = if deg { 180.0 / std::f64::consts::PI } else { 1.0 };
+            let scale = if deg {
+                180.0 / std::f64::consts::PI
+            } else {
+                1.0
+            };
             let col = k + 1;
             let sum_sq: f64 = record.rows.iter().map(|r| r[col] * r[col]).sum();
             let max_abs = record.rows.iter().map(|r| r[col].abs()).fold(0.0, f64::max);

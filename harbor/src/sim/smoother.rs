@@ -1,4 +1,5 @@
 //! Derivatives of a measured, uniformly sampled signal by a Savitzky-Golay smoother.
+#![allow(clippy::needless_range_loop)] // index loops read like the linear algebra they do
 //!
 //! The paper (Section 4, step IV) estimates the first and second derivatives of the
 //! platform motion measured by the IMU with a Kalman filter. Here a Savitzky-Golay smoother
