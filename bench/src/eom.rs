@@ -158,6 +158,8 @@ fn find<'a>(stats: &'a [Stats], name: &str) -> Option<&'a Stats> {
 
 const OURS_MC: &str = "ours: mass_matrix + bias";
 const OURS_ACC: &str = "ours: accelerations";
+const OURS_M: &str = "ours: mass_matrix alone";
+const OURS_C: &str = "ours: bias alone";
 const CAS_PLAIN: &str = "casadi C: crane_casadi (M + c)";
 const CAS_CSE: &str = "casadi C: crane_casadi_cse (M + c)";
 const TRIG_FLOOR: &str = "reference: sin_cos of theta, delta, phi, psi";
@@ -335,12 +337,30 @@ fn add_ours<'a>(contenders: &mut Vec<Contender<'a>>, samples: &[Sample]) {
     use harbor_eom::crane;
     let xs: Vec<OurSample> = samples.iter().map(OurSample::from).collect();
     let ys = xs.clone();
+    let (ms_src, cs_src) = (xs.clone(), xs.clone());
     contenders.push(Contender::new(OURS_MC, xs.len(), move || {
         for x in &xs {
             let x = black_box(x);
             let m = crane::mass_matrix(&x.p, &x.q, &x.s);
             let c = crane::bias(&x.p, &x.q, &x.q_d, &x.s);
             black_box((m, c));
+        }
+        0.0
+    }));
+    // The two halves apart, to see where the time of M + c goes.
+    let ms = ms_src;
+    contenders.push(Contender::new(OURS_M, ms.len(), move || {
+        for x in &ms {
+            let x = black_box(x);
+            black_box(crane::mass_matrix(&x.p, &x.q, &x.s));
+        }
+        0.0
+    }));
+    let cs = cs_src;
+    contenders.push(Contender::new(OURS_C, cs.len(), move || {
+        for x in &cs {
+            let x = black_box(x);
+            black_box(crane::bias(&x.p, &x.q, &x.q_d, &x.s));
         }
         0.0
     }));
