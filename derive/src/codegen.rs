@@ -259,8 +259,13 @@ fn outputs_of(label: &str, exprs: &[Expr]) -> Vec<Output> {
 
 fn formula_doc(title: &str, names: &[String], exprs: &[Expr]) -> String {
     let mut s = format!("{title}\n\n```text\n");
-    for (n, e) in names.iter().zip(exprs) {
-        s.push_str(&format!("{n} = {e}\n"));
+    for (n, &e) in names.iter().zip(exprs) {
+        let (factor, rest) = crate::common_factor(crate::compact(e));
+        if factor.is_one() || rest.terms().len() < 2 {
+            s.push_str(&format!("{n} = {}\n", factor * rest));
+        } else {
+            s.push_str(&format!("{n} = {factor}*({rest})\n"));
+        }
     }
     s.push_str("```");
     s

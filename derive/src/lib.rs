@@ -8,11 +8,13 @@
 mod calculus;
 mod expr;
 mod rational;
+mod render;
 mod trig;
 
 pub use calculus::{diff, dt, eval, subs};
 pub use expr::{Expr, Node, Symbol, SymbolKind, arena_len};
 pub use rational::Rational;
+pub use render::{common_factor, latex, latex_symbol, markdown};
 pub use trig::{equivalent, simplify};
 mod codegen;
 mod compact;
