@@ -101,15 +101,10 @@ fn latex_prec(e: Expr, prec: u8) -> String {
             } else {
                 num.join(" ")
             };
-            let s = if den.is_empty() {
+            if den.is_empty() {
                 n
             } else {
                 format!("\\frac{{{n}}}{{{}}}", den.join(" "))
-            };
-            if prec > 1 && factors.len() > 1 && den.is_empty() {
-                s
-            } else {
-                s
             }
         }
         Node::Add(terms) => {
@@ -261,7 +256,7 @@ pub fn markdown(sys: &System, eom: &EquationsOfMotion, header: &str) -> String {
             ));
         }
     }
-    md.push_str(&format!("\n$M$ is symmetric: $M_{{ji}} = M_{{ij}}$.\n"));
+    md.push_str("\n$M$ is symmetric: $M_{ji} = M_{ij}$.\n");
     let parts = [
         (
             "Coriolis and centrifugal terms",
