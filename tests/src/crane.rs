@@ -481,6 +481,65 @@ mod tests {
     }
 
     #[test]
+    fn chain_of_three_links_conserves_its_energy() {
+        // The oracle as a function of K: integrate its own equations M q'' = -c for a chain of
+        // three links under a free trolley (7 coordinates), ship still; T + U must stay put to
+        // the accuracy of RK4 at 0.01 s over 3 s. Any L without explicit time dependence
+        // conserves h = T + U here, so this checks the difference machinery for K > 1 (a
+        // wrong sign or index in the residual breaks it), not the kinematics, which the
+        // closed forms above check.
+        let c = Crane {
+            m_t: 500.0,
+            h: 10.0,
+            x: 2.0,
+            g: 9.81,
+            trolley: Trolley::Free,
+            links: vec![
+                Link {
+                    mass: 300.0,
+                    length: 3.0,
+                },
+                Link {
+                    mass: 200.0,
+                    length: 2.0,
+                },
+                Link {
+                    mass: 400.0,
+                    length: 2.5,
+                },
+            ],
+        };
+        let n = c.dof();
+        assert_eq!(n, 7);
+        let still = ShipState::default();
+        let rhs = |_: f64, y: &DVector<f64>| {
+            let (q, qd) = (y.rows(0, n).into_owned(), y.rows(n, n).into_owned());
+            let a = c
+                .mass_matrix(&q, &still)
+                .cholesky()
+                .unwrap()
+                .solve(&-c.bias(&q, &qd, &still));
+            DVector::from_iterator(2 * n, qd.iter().chain(a.iter()).copied())
+        };
+        let energy = |y: &DVector<f64>| {
+            let (q, qd) = (y.rows(0, n).into_owned(), y.rows(n, n).into_owned());
+            c.kinetic_energy(&q, &qd, &still) + c.potential_energy(&q, &still)
+        };
+        let y0 = dv(&[
+            0.0, 0.4, -0.2, 0.1, 0.3, -0.5, 0.2, 0.5, 0.1, 0.0, -0.3, 0.2, 0.0, 0.4,
+        ]);
+        let rest = c.potential_energy(&DVector::zeros(n), &still);
+        let e0 = energy(&y0);
+        let mut worst = 0.0f64;
+        crate::integrate::Tableau::rk4().integrate(rhs, 0.0, y0, 0.01, 300, |_, y| {
+            worst = worst.max((energy(y) - e0).abs())
+        });
+        let drift = worst / (e0 - rest);
+        println!("chain of 3 links, RK4 at 0.01 s over 3 s: relative energy drift {drift:.3e}");
+        assert!(drift < 1e-6, "relative energy drift {drift:e}");
+    }
+
+    #[test]
     fn chain_of_one_is_the_papers_load() {
         let c = Crane::free(6000.0, 20000.0, 10.0, 8.0, 5.0, 9.81);
         let p = c.positions(&dv(&[1.0, 0.3, -0.2]), &ShipState::default());
