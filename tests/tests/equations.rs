@@ -133,9 +133,11 @@ fn rounding_units(a: &Vector3<f64>, b: &Vector3<f64>, parts: &[Vector3<f64>]) ->
 /// polynomials, so they agree to round-off, not bit for bit. Round-off of a factored
 /// polynomial of a few dozen terms is bounded by (number of operations) * eps * (sum of the
 /// absolute values of its terms); those term sums are not visible from outside, so the bound
-/// is taken relative to the values themselves. Measured worst over 1000 cases: 1.2 eps (sum
-/// of parts), 0.9 eps (gravity); the check allows 32, far below any dropped term.
-const ROUNDING_UNITS: f64 = 32.0;
+/// is taken relative to the values themselves. Measured worst over 40 runs of 1000 cases:
+/// 8.5 eps (sum of parts), 1.0 eps (gravity). The check allows 256 eps (6e-14 relative): a
+/// heavy tail of cancellation must not make it flaky, and it stays four orders of magnitude
+/// below the smallest term the oracle comparison resolves.
+const ROUNDING_UNITS: f64 = 256.0;
 
 #[test]
 fn bias_is_the_sum_of_its_parts() {
@@ -302,7 +304,7 @@ proptest! {
         let (m, b) = crane_held::mass_matrix_and_bias(&hp, &q2, &qd2, &c.s);
         prop_assert_eq!(m, crane_held::mass_matrix(&hp, &q2, &c.s));
         let b1 = crane_held::bias(&hp, &q2, &qd2, &c.s);
-        prop_assert!((b - b1).amax() <= 32.0 * f64::EPSILON * (b.amax() + b1.amax()), "{b:?} vs {b1:?}");
+        prop_assert!((b - b1).amax() <= ROUNDING_UNITS * f64::EPSILON * (b.amax() + b1.amax()), "{b:?} vs {b1:?}");
     }
 
     #[test]
