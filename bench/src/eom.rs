@@ -158,6 +158,7 @@ fn find<'a>(stats: &'a [Stats], name: &str) -> Option<&'a Stats> {
 
 const OURS_MC: &str = "ours: mass_matrix + bias";
 const OURS_ACC: &str = "ours: accelerations";
+const OURS_MCB: &str = "ours: mass_matrix_and_bias";
 const OURS_M: &str = "ours: mass_matrix alone";
 const OURS_C: &str = "ours: bias alone";
 const CAS_PLAIN: &str = "casadi C: crane_casadi (M + c)";
@@ -261,35 +262,45 @@ pub fn run(opt: Options) -> Result<(), String> {
 }
 
 fn print_ratios(stats: &[Stats]) {
-    let ours = find(stats, OURS_MC);
-    let (Some(ours), true) = (ours, peer::AVAILABLE) else {
+    if !peer::AVAILABLE {
         return;
-    };
+    }
+    let ours: Vec<&Stats> = [OURS_MC, OURS_MCB]
+        .iter()
+        .filter_map(|n| find(stats, n))
+        .collect();
+    if ours.is_empty() {
+        return;
+    }
     println!("ratios CasADi / ours: median of per-round ratios (> 1 means ours is faster):");
-    let mut best: Option<f64> = None;
-    for name in [CAS_PLAIN, CAS_CSE] {
-        if let Some(p) = find(stats, name) {
-            let r = timing::paired_ratio(p, ours);
-            best = Some(best.map_or(r, |b: f64| b.min(r)));
-            let (rmed, rmin) = (p.median() / ours.median(), p.min() / ours.min());
+    for o in &ours {
+        let mut worst: Option<f64> = None;
+        for name in [CAS_PLAIN, CAS_CSE] {
+            if let Some(p) = find(stats, name) {
+                let r = timing::paired_ratio(p, o);
+                worst = Some(worst.map_or(r, |b: f64| b.min(r)));
+                let (rmed, rmin) = (p.median() / o.median(), p.min() / o.min());
+                println!(
+                    "  {name:<36} / {:<28}: {r:5.2}x (of medians {rmed:.2}x, of minima {rmin:.2}x)",
+                    o.name
+                );
+            }
+        }
+        if let Some(b) = worst {
             println!(
-                "  {name:<48} / {OURS_MC}: {r:6.2}x (of medians {rmed:.2}x, of minima {rmin:.2}x)"
+                "  target (3x against the faster CasADi variant) for {}: {:.2}x, {}",
+                o.name,
+                b,
+                if b >= 3.0 { "met" } else { "NOT met" }
             );
         }
     }
     if let (Some(a), Some(p)) = (find(stats, OURS_ACC), find(stats, CAS_ACC)) {
         println!(
-            "  {CAS_ACC:<48} / {OURS_ACC}: {:6.2}x (of medians {:.2}x, of minima {:.2}x)",
+            "  {CAS_ACC} / {OURS_ACC}: {:.2}x (of medians {:.2}x, of minima {:.2}x)",
             timing::paired_ratio(p, a),
             p.median() / a.median(),
             p.min() / a.min()
-        );
-    }
-    if let Some(b) = best {
-        println!(
-            "target (M + c at least 3x faster than the faster CasADi variant): {:.2}x, {}",
-            b,
-            if b >= 3.0 { "met" } else { "NOT met" }
         );
     }
 }
@@ -302,6 +313,7 @@ fn check_ours(samples: &[Sample], peer: Option<&mut Casadi>) -> bool {
         return true;
     };
     let mut mc = Agreement::new("ours (mass_matrix, bias) vs CasADi (M, c)");
+    let mut mcb = Agreement::new("ours mass_matrix_and_bias vs CasADi (M, c)");
     let mut acc = Agreement::new("ours accelerations vs LU of CasADi's M, c");
     acc.names[9..12].copy_from_slice(&["y''", "theta''", "delta''"]);
     let mut failed = 0usize;
@@ -309,12 +321,13 @@ fn check_ours(samples: &[Sample], peer: Option<&mut Casadi>) -> bool {
         let o = OurSample::from(x);
         let e = casadi_eval(cse, x);
         mc.add(i, &ours::eval(&o), &e);
+        mcb.add(i, &ours::eval_combined(&o), &e);
         match (ours::accelerations(&o), solve(&e, x.f_y)) {
             (Some(a), Some(b)) => acc.add(i, &Eval::vector(a.into()), &Eval::vector(b.into())),
             _ => failed += 1,
         }
     }
-    let a = mc.report(0..12, TOL);
+    let a = mc.report(0..12, TOL) & mcb.report(0..12, TOL);
     let b = acc.report(9..12, TOL);
     if failed > 0 {
         println!("  accelerations failed (ours or LU) on {failed} samples");
@@ -337,13 +350,21 @@ fn add_ours<'a>(contenders: &mut Vec<Contender<'a>>, samples: &[Sample]) {
     use harbor_eom::crane;
     let xs: Vec<OurSample> = samples.iter().map(OurSample::from).collect();
     let ys = xs.clone();
-    let (ms_src, cs_src) = (xs.clone(), xs.clone());
+    let (ms_src, cs_src, bs) = (xs.clone(), xs.clone(), xs.clone());
     contenders.push(Contender::new(OURS_MC, xs.len(), move || {
         for x in &xs {
             let x = black_box(x);
             let m = crane::mass_matrix(&x.p, &x.q, &x.s);
             let c = crane::bias(&x.p, &x.q, &x.q_d, &x.s);
             black_box((m, c));
+        }
+        0.0
+    }));
+
+    contenders.push(Contender::new(OURS_MCB, bs.len(), move || {
+        for x in &bs {
+            let x = black_box(x);
+            black_box(crane::mass_matrix_and_bias(&x.p, &x.q, &x.q_d, &x.s));
         }
         0.0
     }));

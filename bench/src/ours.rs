@@ -2,7 +2,7 @@
 
 use harbor_eom::ShipMotion;
 use harbor_eom::crane::{self, Inputs, Params};
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use crate::checks::Eval;
 use crate::samples::Sample;
@@ -52,6 +52,16 @@ impl From<&Sample> for OurSample {
 pub fn eval(x: &OurSample) -> Eval {
     let m = crane::mass_matrix(&x.p, &x.q, &x.s);
     let c = crane::bias(&x.p, &x.q, &x.q_d, &x.s);
+    to_eval(&m, &c)
+}
+
+/// M (row-major) and c from `mass_matrix_and_bias`.
+pub fn eval_combined(x: &OurSample) -> Eval {
+    let (m, c) = crane::mass_matrix_and_bias(&x.p, &x.q, &x.q_d, &x.s);
+    to_eval(&m, &c)
+}
+
+fn to_eval(m: &Matrix3<f64>, c: &Vector3<f64>) -> Eval {
     let mut r = Eval::default();
     for i in 0..3 {
         for j in 0..3 {
