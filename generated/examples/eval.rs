@@ -19,7 +19,7 @@
 //! * `{"error":"..","key":"theta","line":7}` for a line that cannot be evaluated (not JSON,
 //!   not an object, a key missing, a value that is not a finite number, a singular mass
 //!   matrix, an overflowing result); `key` is `null` when no single key is at fault (bad
-//!   JSON, an empty line). The same message goes to standard error as
+//!   JSON, an empty line), but a number too large for `f64` (`1e999`) names its key. The same message goes to standard error as
 //!   `line 7: key `theta`: ...`, and the next lines are still answered.
 //!
 //! The exit status is 0 when every line was evaluated, 1 when some line was not, and 2 when
@@ -94,8 +94,20 @@ pub fn evaluate(line: &str) -> Result<Evaluation, LineError> {
     if line.trim().is_empty() {
         return Err(LineError::new(None, "empty line"));
     }
-    let value: Value = serde_json::from_str(line)
-        .map_err(|e| LineError::new(None, format!("invalid JSON: {e}")))?;
+    let value: Value = serde_json::from_str(line).map_err(|e| {
+        // a literal beyond f64 (1e999, the only way to write an infinity in JSON): name the
+        // key it belongs to, the last one that starts before the error's column
+        let key = if e.to_string().starts_with("number out of range") {
+            let before = line.get(..e.column().min(line.len())).unwrap_or(line);
+            KEYS.iter()
+                .filter_map(|k| before.rfind(&format!("\"{k}\"")).map(|at| (at, *k)))
+                .max()
+                .map(|(_, k)| k)
+        } else {
+            None
+        };
+        LineError::new(key, format!("invalid JSON: {e}"))
+    })?;
     let object = value
         .as_object()
         .ok_or_else(|| LineError::new(None, "not a JSON object"))?;

@@ -147,9 +147,15 @@ fn out_of_range_numbers_are_errors_not_infinities() {
     // JSON has no infinities; a literal too large for f64 must not slip through as one
     let line = good().to_string().replace("\"z\":0.4", "\"z\":1e999");
     assert!(line.contains("1e999"));
-    let (out, _, bad) = run(&[line]);
+    let (out, err, bad) = run(&[line]);
     assert_eq!(bad, 1);
-    assert!(out[0].get("error").is_some(), "{}", out[0]);
+    assert!(
+        out[0]["error"].as_str().unwrap().contains("out of range"),
+        "{}",
+        out[0]
+    );
+    assert_eq!(out[0]["key"], json!("z"), "{}", out[0]);
+    assert!(err[0].contains("key `z`"), "{}", err[0]);
     // finite inputs whose products overflow are reported, not printed as inf or NaN
     let (out, _, bad) = run(&[with("m_p", json!(1e300)).replace("\"l\":8.0", "\"l\":1e300")]);
     assert_eq!(bad, 1, "{}", out[0]);
