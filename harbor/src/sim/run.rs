@@ -47,6 +47,10 @@ pub trait CraneEquations {
 pub trait MotionInput {
     /// Heave, roll, pitch and their derivatives at time `t`.
     fn motion(&mut self, t: f64) -> MotionSample;
+    /// The motion at `t0 + k dt`, k = 0..=n, for the recorded rows (after the run).
+    fn replay(&mut self, t0: f64, dt: f64, n: usize) -> Vec<MotionSample> {
+        (0..=n).map(|k| self.motion(t0 + k as f64 * dt)).collect()
+    }
 }
 
 impl<F: FnMut(f64) -> MotionSample> MotionInput for F {
@@ -94,6 +98,14 @@ impl<'a> Stepped<'a> {
 }
 
 impl MotionInput for Stepped<'_> {
+    fn replay(&mut self, t0: f64, dt: f64, n: usize) -> Vec<MotionSample> {
+        self.source
+            .stepper(t0, dt)
+            .take(n + 1)
+            .map(|(_, s)| s)
+            .collect()
+    }
+
     fn motion(&mut self, t: f64) -> MotionSample {
         let x = (t - self.t0) / self.dt;
         let k = x.round();
@@ -281,13 +293,13 @@ pub fn simulate<E: CraneEquations, M: MotionInput>(
     method: Method,
 ) -> Result<Record, RunError> {
     let mut rows = Vec::with_capacity(n_out + 1);
-    // The ship motion of the row is re-evaluated on the recorded times (cheap: output rate).
+    // The ship motion of the rows is replayed on the output grid after the run.
     let mut times_states = Vec::with_capacity(n_out + 1);
     let stats = ode::integrate(system, 0.0, x0, dt_out, n_out, method, |t, x| {
         times_states.push((t, *x))
     })?;
-    for (t, x) in times_states {
-        let s = system.motion.motion(t);
+    let motions = system.motion.replay(0.0, dt_out, n_out);
+    for ((t, x), s) in times_states.into_iter().zip(motions) {
         rows.push([
             t, s.heave[0], s.roll[0], s.pitch[0], x[0], x[1], x[2], s.heave[1], s.roll[1],
             s.pitch[1], x[3], x[4], x[5],
