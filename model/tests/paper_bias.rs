@@ -12,12 +12,12 @@
 //! - the terms that vanish in ours are the rope-length-rate terms of a derivation with l(t),
 //! - our rows reduce to the spherical pendulum on a cart in calm water, and the printed terms
 //!   that survive there contradict it,
-//! - our rows agree with a numerical Euler-Lagrange oracle at a random state, and each printed
+//! - our rows agree with a numerical Euler-Lagrange oracle at random states, and each printed
 //!   term that differs moves the row off it by a non-zero amount.
 //!
 //! The mass matrix is checked against the paper in `paper.rs`; here only the row scaling.
-//! `cargo test -p model --test paper_bias -- --nocapture errata_table` prints the table of
-//! docs/paper-errata.md.
+//! `cargo test -p model --test paper_bias -- --nocapture errata_table` prints the figures of
+//! the tables in docs/paper-errata.md.
 
 use std::collections::HashMap;
 
@@ -956,7 +956,7 @@ fn the_documented_rows() {
     }
 }
 
-/// Prints the tables of docs/paper-errata.md.
+/// Prints the figures of the tables in docs/paper-errata.md.
 #[test]
 fn errata_table() {
     let eom = crane().equations_of_motion();
