@@ -61,7 +61,7 @@ proptest! {
     /// (port side up), pitch = -dzeta/dx (bow down), for any heading and phase. A wrong
     /// heading convention, axis sign or sin/cos phase reference fails this.
     #[test]
-    fn long_wave_follows_the_surface(chi in 0.0f64..360.0, phase in -3.14f64..3.14) {
+    fn long_wave_follows_the_surface(chi in 0.0f64..360.0, phase in -std::f64::consts::PI..std::f64::consts::PI) {
         let f = single(chi, 400.0, phase);
         let src = ShipMotionSource::new(&f, vessel());
         prop_assert!(follows_surface(&f, &src, 0.05).is_ok(), "{:?}", follows_surface(&f, &src, 0.05));
