@@ -692,8 +692,10 @@ pub fn emit_root(doc: &str, modules: &[&System]) -> (String, String) {
             }
         }
 
-        /// Solve `M x = rhs` by Cholesky. M is rejected as singular when a pivot falls below
-        /// 1e-12 of its diagonal entry: a relative test, independent of units.
+        /// Solve `M x = rhs` by Cholesky. M is rejected as singular when it is not positive
+        /// definite or when its smallest Cholesky pivot falls below 1e-12 of its largest: at
+        /// theta = +-90 deg a whole row of M vanishes with cos(theta), so each pivot must be
+        /// compared with the others, not with its own row.
         pub(crate) fn solve_mass_matrix<N: DimName>(
             m: OMatrix<f64, N, N>,
             rhs: OVector<f64, N>,
@@ -702,15 +704,13 @@ pub fn emit_root(doc: &str, modules: &[&System]) -> (String, String) {
         where
             DefaultAllocator: Allocator<N, N> + Allocator<N>,
         {
-            let diag = m.diagonal();
             let singular = EomError::SingularMassMatrix { model };
             let chol = m.cholesky().ok_or(singular)?;
             let l = chol.l_dirty();
-            for i in 0..diag.len() {
-                let pivot = l[(i, i)] * l[(i, i)];
-                if pivot.is_nan() || pivot <= 1e-12 * diag[i].abs() {
-                    return Err(singular);
-                }
+            let pivot = |i: usize| l[(i, i)] * l[(i, i)];
+            let largest = (0..l.nrows()).map(pivot).fold(0.0, f64::max);
+            if (0..l.nrows()).map(pivot).any(|d| d.is_nan() || d <= 1e-12 * largest) {
+                return Err(singular);
             }
             let x = chol.solve(&rhs);
             if x.iter().all(|v| v.is_finite()) { Ok(x) } else { Err(singular) }

@@ -102,11 +102,11 @@ fn nest(base: Expr, inner: Expr) -> Expr {
 }
 
 fn common_coefficient(terms: &[Term]) -> Rational {
-    fn gcd(a: i64, b: i64) -> i64 {
+    fn gcd(a: i128, b: i128) -> i128 {
         if b == 0 { a.abs() } else { gcd(b, a % b) }
     }
-    let mut num = 0i64;
-    let mut den = 0i64;
+    let mut num = 0i128;
+    let mut den = 0i128;
     for (_, c) in terms {
         num = gcd(num, c.numer());
         den = gcd(den, c.denom());
@@ -116,9 +116,9 @@ fn common_coefficient(terms: &[Term]) -> Rational {
     // simple gcd(num)/gcd(den) is exact when all denominators are equal, the common case.
     let all_same_den = terms.iter().all(|(_, c)| c.denom() == den);
     let g = if all_same_den {
-        Rational::new(num, den)
+        Rational::from_parts(num, den)
     } else {
-        Rational::int(num)
+        Rational::from_parts(num, 1)
     };
     if terms.iter().all(|(_, c)| c.is_negative()) {
         -g

@@ -6,12 +6,19 @@ use std::fmt;
 /// An exact rational number `num / den`, always reduced, with `den > 0`.
 ///
 /// Coefficients in Lagrangian mechanics stay small (halves from kinetic energy, integers from
-/// differentiation), so 64-bit parts computed through 128-bit intermediates are ample; an
-/// overflow is a bug in the caller's model and panics with a message rather than wrapping.
+/// differentiation and angle addition), so 128-bit parts with checked arithmetic are ample;
+/// an overflow (a polynomial of degree in the hundreds) panics with a message rather than
+/// wrapping into a wrong result.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
 pub struct Rational {
-    num: i64,
-    den: i64,
+    num: i128,
+    den: i128,
+}
+
+const OVERFLOW: &str = "rational coefficient overflowed 128 bits";
+
+fn checked(v: Option<i128>) -> i128 {
+    v.expect(OVERFLOW)
 }
 
 fn gcd(mut a: i128, mut b: i128) -> i128 {
@@ -40,7 +47,15 @@ impl Rational {
 
     /// The integer `n`.
     pub const fn int(n: i64) -> Rational {
-        Rational { num: n, den: 1 }
+        Rational {
+            num: n as i128,
+            den: 1,
+        }
+    }
+
+    /// `num / den` from 128-bit parts, reduced. Panics if `den == 0`.
+    pub fn from_parts(num: i128, den: i128) -> Rational {
+        Rational::from_i128(num, den)
     }
 
     fn from_i128(num: i128, den: i128) -> Rational {
@@ -51,20 +66,16 @@ impl Rational {
             n = -n;
             d = -d;
         }
-        let fit = |v: i128| i64::try_from(v).expect("rational coefficient overflowed 64 bits");
-        Rational {
-            num: fit(n),
-            den: fit(d),
-        }
+        Rational { num: n, den: d }
     }
 
     /// The numerator (sign carrier).
-    pub fn numer(self) -> i64 {
+    pub fn numer(self) -> i128 {
         self.num
     }
 
     /// The denominator, positive.
-    pub fn denom(self) -> i64 {
+    pub fn denom(self) -> i128 {
         self.den
     }
 
@@ -120,10 +131,13 @@ impl Rational {
 impl std::ops::Add for Rational {
     type Output = Rational;
     fn add(self, o: Rational) -> Rational {
-        Rational::from_i128(
-            self.num as i128 * o.den as i128 + o.num as i128 * self.den as i128,
-            self.den as i128 * o.den as i128,
-        )
+        // Over the least common denominator, so sums of like fractions stay small.
+        let g = gcd(self.den, o.den);
+        let (a, b) = (self.den / g, o.den / g);
+        let num = checked(self.num.checked_mul(b))
+            .checked_add(checked(o.num.checked_mul(a)))
+            .expect(OVERFLOW);
+        Rational::from_i128(num, checked(self.den.checked_mul(b)))
     }
 }
 
@@ -137,9 +151,12 @@ impl std::ops::Sub for Rational {
 impl std::ops::Mul for Rational {
     type Output = Rational;
     fn mul(self, o: Rational) -> Rational {
+        // Cross-reduce first: (a/b)(c/d) = (a/g1)(c/g2) / ((b/g2)(d/g1)).
+        let g1 = gcd(self.num, o.den).max(1);
+        let g2 = gcd(o.num, self.den).max(1);
         Rational::from_i128(
-            self.num as i128 * o.num as i128,
-            self.den as i128 * o.den as i128,
+            checked((self.num / g1).checked_mul(o.num / g2)),
+            checked((self.den / g2).checked_mul(o.den / g1)),
         )
     }
 }
@@ -170,7 +187,14 @@ impl PartialOrd for Rational {
 
 impl Ord for Rational {
     fn cmp(&self, o: &Rational) -> Ordering {
-        (self.num as i128 * o.den as i128).cmp(&(o.num as i128 * self.den as i128))
+        match (self.num.checked_mul(o.den), o.num.checked_mul(self.den)) {
+            (Some(a), Some(b)) => a.cmp(&b),
+            // Beyond 128-bit cross products: by value, then by parts to stay a total order.
+            _ => self
+                .to_f64()
+                .total_cmp(&o.to_f64())
+                .then((self.num, self.den).cmp(&(o.num, o.den))),
+        }
     }
 }
 

@@ -247,7 +247,7 @@ impl Ctx {
                 [(a, 1)]
                     if c.is_integer() && matches!(&*Expr::from_id(*a).node(), Node::Sym(_)) =>
                 {
-                    linear.push((Expr::from_id(*a), c.numer()))
+                    linear.push((Expr::from_id(*a), c.numer() as i64))
                 }
                 _ => ok = false,
             }
