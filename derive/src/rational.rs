@@ -109,7 +109,7 @@ impl Rational {
 
     /// `1 / self`. Panics on zero.
     pub fn recip(self) -> Rational {
-        Rational::from_i128(self.den as i128, self.num as i128)
+        Rational::from_i128(self.den, self.num)
     }
 
     /// `self^n` for any integer `n` (negative powers of zero panic).
