@@ -2,8 +2,6 @@
 //!
 //! All three walk the DAG once, memoized by node, so shared subexpressions are visited once.
 
-use std::collections::HashMap;
-
 use crate::expr::{Expr, Node, SymbolKind};
 use crate::rational::Rational;
 
@@ -13,7 +11,7 @@ use crate::rational::Rational;
 /// [`crate::simplify`] when exact cancellation matters.
 pub fn diff(e: Expr, sym: Expr) -> Expr {
     assert!(sym.as_symbol().is_some(), "diff: {sym} is not a symbol");
-    let mut memo = HashMap::new();
+    let mut memo = crate::hash::FastMap::default();
     diff_rec(
         e,
         &|s: Expr| if s == sym { Expr::ONE } else { Expr::ZERO },
@@ -27,7 +25,7 @@ pub fn diff(e: Expr, sym: Expr) -> Expr {
 ///
 /// Panics on an input symbol: inputs have no time derivative in a mechanical model.
 pub fn dt(e: Expr) -> Expr {
-    let mut memo = HashMap::new();
+    let mut memo = crate::hash::FastMap::default();
     diff_rec(e, &time_derivative_of_symbol, &mut memo)
 }
 
@@ -43,7 +41,11 @@ fn time_derivative_of_symbol(s: Expr) -> Expr {
 }
 
 /// One rule for both derivatives: `leaf` gives the derivative of each symbol.
-fn diff_rec(e: Expr, leaf: &dyn Fn(Expr) -> Expr, memo: &mut HashMap<Expr, Expr>) -> Expr {
+fn diff_rec(
+    e: Expr,
+    leaf: &dyn Fn(Expr) -> Expr,
+    memo: &mut crate::hash::FastMap<Expr, Expr>,
+) -> Expr {
     if let Some(&d) = memo.get(&e) {
         return d;
     }
@@ -82,12 +84,16 @@ fn diff_rec(e: Expr, leaf: &dyn Fn(Expr) -> Expr, memo: &mut HashMap<Expr, Expr>
 
 /// Replace symbols by expressions: `subs(e, &[(y, 0), ...])`.
 pub fn subs(e: Expr, map: &[(Expr, Expr)]) -> Expr {
-    let table: HashMap<Expr, Expr> = map.iter().copied().collect();
-    let mut memo = HashMap::new();
+    let table: crate::hash::FastMap<Expr, Expr> = map.iter().copied().collect();
+    let mut memo = crate::hash::FastMap::default();
     subs_rec(e, &table, &mut memo)
 }
 
-fn subs_rec(e: Expr, table: &HashMap<Expr, Expr>, memo: &mut HashMap<Expr, Expr>) -> Expr {
+fn subs_rec(
+    e: Expr,
+    table: &crate::hash::FastMap<Expr, Expr>,
+    memo: &mut crate::hash::FastMap<Expr, Expr>,
+) -> Expr {
     if let Some(&r) = table.get(&e) {
         return r;
     }
@@ -118,14 +124,14 @@ fn subs_rec(e: Expr, table: &HashMap<Expr, Expr>, memo: &mut HashMap<Expr, Expr>
 /// Evaluate numerically; `value` gives each symbol's value. Returns `Err(symbol)` naming the
 /// first symbol that `value` does not know.
 pub fn eval(e: Expr, value: &dyn Fn(Expr) -> Option<f64>) -> Result<f64, String> {
-    let mut memo = HashMap::new();
+    let mut memo = crate::hash::FastMap::default();
     eval_rec(e, value, &mut memo)
 }
 
 fn eval_rec(
     e: Expr,
     value: &dyn Fn(Expr) -> Option<f64>,
-    memo: &mut HashMap<Expr, f64>,
+    memo: &mut crate::hash::FastMap<Expr, f64>,
 ) -> Result<f64, String> {
     if let Some(&v) = memo.get(&e) {
         return Ok(v);

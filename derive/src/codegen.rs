@@ -226,14 +226,13 @@ fn function(
             #value
         }
     };
-    let text = format_file(tokens.clone()).expect("function is valid Rust");
     Function {
         tokens,
         stats: FunctionStats {
             name: name.to_string(),
             before_cse: body.ops_before_cse,
             after_cse: body.ops,
-            lines: text.lines().count(),
+            lines: 0,
         },
     }
 }
@@ -435,11 +434,32 @@ pub fn emit_system(sys: &System, eom: &EquationsOfMotion) -> Module {
     let tokens = module_tokens(&ctx, eom, &fns, has_inputs);
     let mut source = String::from(HEADER);
     source.push_str(&format_file(tokens).expect("module is valid Rust"));
+    let stats = fns
+        .into_iter()
+        .map(|f| FunctionStats {
+            lines: function_lines(&source, &f.stats.name),
+            ..f.stats
+        })
+        .collect();
     Module {
         name: sys.name.clone(),
         source,
-        stats: fns.into_iter().map(|f| f.stats).collect(),
+        stats,
     }
+}
+
+/// Lines of a formatted top-level function, from `pub fn` to its closing brace.
+fn function_lines(source: &str, name: &str) -> usize {
+    let start = format!("pub fn {name}(");
+    let mut lines = source.lines().skip_while(|l| !l.starts_with(&start));
+    let mut n = 0;
+    for l in lines.by_ref() {
+        n += 1;
+        if l == "}" {
+            break;
+        }
+    }
+    n
 }
 
 fn module_tokens(

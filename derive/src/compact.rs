@@ -5,7 +5,7 @@
 //! terms where the paper writes `sin(delta - psi)`. [`compact`] pairs such terms greedily, in
 //! a deterministic order, until no pair is left; the value is unchanged.
 
-use std::collections::BTreeMap;
+use std::collections::HashMap;
 
 use crate::expr::{Expr, Node};
 use crate::rational::Rational;
@@ -50,124 +50,145 @@ fn with(f: &[(Expr, i32)], extra: Expr, x: i32) -> Vec<(Expr, i32)> {
 }
 
 /// Recombine a normal-form sum into sines and cosines of sums and differences of angles.
+/// Results are cached per expression (per thread).
 pub fn compact(e: Expr) -> Expr {
-    let mut terms: Vec<Term> = e
-        .terms()
-        .into_iter()
-        .map(|(t, c)| (if t.is_one() { Vec::new() } else { t.factors() }, c))
-        .collect();
-    loop {
-        if !pair_once(&mut terms) {
-            break;
-        }
+    thread_local! {
+        static CACHE: std::cell::RefCell<crate::hash::FastMap<Expr, Expr>> =
+            std::cell::RefCell::new(Default::default());
     }
-    Expr::sum_of(terms.into_iter().map(|(f, c)| (Expr::product_of(f), c)))
+    if let Some(r) = CACHE.with(|c| c.borrow().get(&e).copied()) {
+        return r;
+    }
+    let r = compact_uncached(e);
+    CACHE.with(|c| c.borrow_mut().insert(e, r));
+    r
 }
 
-/// Find and merge one pair; false when none is left.
-fn pair_once(terms: &mut Vec<Term>) -> bool {
-    // Index of every term by its factor list, for partner look-up.
-    let mut index: BTreeMap<Vec<u32>, Vec<usize>> = BTreeMap::new();
-    for (i, (f, _)) in terms.iter().enumerate() {
-        index.entry(key(f)).or_default().push(i);
+/// The live terms with an index from factor list to term positions. Merges remove two terms
+/// and append one, so every term is looked at a bounded number of times.
+struct Pool {
+    terms: Vec<Option<Term>>,
+    index: HashMap<Vec<u32>, Vec<usize>>,
+}
+
+impl Pool {
+    fn push(&mut self, t: Term) -> usize {
+        let i = self.terms.len();
+        self.index.entry(key(&t.0)).or_default().push(i);
+        self.terms.push(Some(t));
+        i
     }
-    for i in 0..terms.len() {
-        let (f, c) = terms[i].clone();
-        // cos(a)^k * R - R  ->  -sin(a)^2 cos(a)^(k-2) R
-        for (p, &(b, x)) in f.iter().enumerate() {
-            if x >= 2
-                && let Some((Trig::Cos, a)) = trig_of_symbol(b)
-            {
-                let mut rest = f.clone();
-                rest[p].1 -= 2;
-                let rest = Expr::product_of(rest).factors();
-                let rest_key = key(&rest);
-                if let Some(j) = partner(&index, &rest_key, i, terms, -c) {
-                    let merged = with(&rest, a.sin(), 2);
-                    replace(terms, i, j, (merged, -c));
-                    return true;
-                }
-            }
+
+    fn remove(&mut self, i: usize) {
+        if let Some((f, _)) = self.terms[i].take()
+            && let Some(v) = self.index.get_mut(&key(&f))
+        {
+            v.retain(|&j| j != i);
         }
-        // Pairs of trig factors of two different angles.
-        for p in 0..f.len() {
-            for q in 0..f.len() {
-                if p == q || f[p].1 != 1 || f[q].1 != 1 {
-                    continue;
-                }
-                let (Some((tp, a)), Some((tq, b))) =
-                    (trig_of_symbol(f[p].0), trig_of_symbol(f[q].0))
-                else {
-                    continue;
-                };
-                if a == b || a.structural_cmp(b) != std::cmp::Ordering::Less {
-                    continue;
-                }
-                let rest = without(&f, &[p, q]);
-                // The partner has the other functions of both angles.
-                let flip = |t: Trig, x: Expr| match t {
-                    Trig::Sin => x.cos(),
-                    Trig::Cos => x.sin(),
-                };
-                let partner_f = with(&with(&rest, flip(tp, a), 1), flip(tq, b), 1);
-                let pk = key(&partner_f);
-                for sign in [Rational::ONE, Rational::MINUS_ONE] {
-                    let Some(j) = partner(&index, &pk, i, terms, c * sign) else {
-                        continue;
-                    };
-                    // sin a cos b + s cos a sin b = sin(a + s b)
-                    // cos a cos b - s sin a sin b = cos(a + s b)
-                    let plus = sign == Rational::ONE;
-                    let merged = match (tp, tq) {
-                        (Trig::Sin, Trig::Cos) | (Trig::Cos, Trig::Sin) => {
-                            // this term: sin a cos b (or cos a sin b, then the roles swap).
-                            let (arg, coeff) = if tp == Trig::Sin {
-                                (if plus { a + b } else { a - b }, c)
-                            } else {
-                                // cos a sin b + s sin a cos b = s (sin a cos b + s cos a sin b)
-                                (if plus { a + b } else { a - b }, c * sign)
-                            };
-                            let s = arg.sin();
-                            let (t, k) = s.split_coeff();
-                            (with(&rest, t, 1), coeff * k)
-                        }
-                        (Trig::Cos, Trig::Cos) | (Trig::Sin, Trig::Sin) => {
-                            // cos a cos b + s' sin a sin b with s' = sign (from this term's view)
-                            let (arg, coeff) = if tp == Trig::Cos {
-                                (if plus { a - b } else { a + b }, c)
-                            } else {
-                                (if plus { a - b } else { a + b }, c * sign)
-                            };
-                            (with(&rest, arg.cos(), 1), coeff)
-                        }
-                    };
-                    replace(terms, i, j, merged);
-                    return true;
-                }
+    }
+
+    /// A live term other than `me` with this factor list and coefficient.
+    fn partner(&self, k: &[u32], me: usize, want: Rational) -> Option<usize> {
+        self.index
+            .get(k)?
+            .iter()
+            .copied()
+            .find(|&j| j != me && self.terms[j].as_ref().is_some_and(|t| t.1 == want))
+    }
+}
+
+fn compact_uncached(e: Expr) -> Expr {
+    let mut pool = Pool {
+        terms: Vec::new(),
+        index: HashMap::new(),
+    };
+    for (t, c) in e.terms() {
+        pool.push((if t.is_one() { Vec::new() } else { t.factors() }, c));
+    }
+    // Terms are visited in order (the canonical order first, merged terms after), so the
+    // merges chosen are deterministic.
+    let mut i = 0;
+    while i < pool.terms.len() {
+        if let Some(t) = pool.terms[i].clone()
+            && let Some((j, merged)) = find_merge(&pool, i, &t)
+        {
+            pool.remove(i);
+            pool.remove(j);
+            pool.push(merged);
+        }
+        i += 1;
+    }
+    Expr::sum_of(
+        pool.terms
+            .into_iter()
+            .flatten()
+            .map(|(f, c)| (Expr::product_of(f), c)),
+    )
+}
+
+/// A partner of term `i` and the merged term, if any rule applies.
+fn find_merge(pool: &Pool, i: usize, term: &Term) -> Option<(usize, Term)> {
+    let (f, c) = (&term.0, term.1);
+    // cos(a)^k * R - R  ->  -sin(a)^2 cos(a)^(k-2) R
+    for (p, &(b, x)) in f.iter().enumerate() {
+        if x >= 2
+            && let Some((Trig::Cos, a)) = trig_of_symbol(b)
+        {
+            let mut rest = f.clone();
+            rest[p].1 -= 2;
+            let rest = Expr::product_of(rest).factors();
+            if let Some(j) = pool.partner(&key(&rest), i, -c) {
+                return Some((j, (with(&rest, a.sin(), 2), -c)));
             }
         }
     }
-    false
-}
-
-fn partner(
-    index: &BTreeMap<Vec<u32>, Vec<usize>>,
-    k: &[u32],
-    me: usize,
-    terms: &[Term],
-    want: Rational,
-) -> Option<usize> {
-    index
-        .get(k)?
-        .iter()
-        .copied()
-        .find(|&j| j != me && terms[j].1 == want)
-}
-
-fn replace(terms: &mut Vec<Term>, i: usize, j: usize, merged: Term) {
-    let (lo, hi) = if i < j { (i, j) } else { (j, i) };
-    terms.remove(hi);
-    terms[lo] = merged;
+    // Pairs of trig factors of two different angles.
+    for p in 0..f.len() {
+        for q in 0..f.len() {
+            if p == q || f[p].1 != 1 || f[q].1 != 1 {
+                continue;
+            }
+            let (Some((tp, a)), Some((tq, b))) = (trig_of_symbol(f[p].0), trig_of_symbol(f[q].0))
+            else {
+                continue;
+            };
+            if a == b || a.structural_cmp(b) != std::cmp::Ordering::Less {
+                continue;
+            }
+            let rest = without(f, &[p, q]);
+            // The partner has the other functions of both angles.
+            let flip = |t: Trig, x: Expr| match t {
+                Trig::Sin => x.cos(),
+                Trig::Cos => x.sin(),
+            };
+            let pk = key(&with(&with(&rest, flip(tp, a), 1), flip(tq, b), 1));
+            for sign in [Rational::ONE, Rational::MINUS_ONE] {
+                let Some(j) = pool.partner(&pk, i, c * sign) else {
+                    continue;
+                };
+                let plus = sign == Rational::ONE;
+                let merged = match (tp, tq) {
+                    // sin a cos b + s cos a sin b = sin(a + s b);
+                    // cos a sin b + s sin a cos b = s sin(a + s b).
+                    (Trig::Sin, Trig::Cos) | (Trig::Cos, Trig::Sin) => {
+                        let arg = if plus { a + b } else { a - b };
+                        let coeff = if tp == Trig::Sin { c } else { c * sign };
+                        let (t, k) = arg.sin().split_coeff();
+                        (with(&rest, t, 1), coeff * k)
+                    }
+                    // cos a cos b + s sin a sin b = cos(a - s b);
+                    // sin a sin b + s cos a cos b = s cos(a - s b).
+                    (Trig::Cos, Trig::Cos) | (Trig::Sin, Trig::Sin) => {
+                        let arg = if plus { a - b } else { a + b };
+                        let coeff = if tp == Trig::Cos { c } else { c * sign };
+                        (with(&rest, arg.cos(), 1), coeff)
+                    }
+                };
+                return Some((j, merged));
+            }
+        }
+    }
+    None
 }
 
 #[cfg(test)]

@@ -153,15 +153,27 @@ fn angle_name(arg: Expr) -> Option<String> {
 /// `<label>_<k>` after the first output that needs it, so a change in one output renames
 /// only that output's subexpressions.
 pub fn lower(outputs: &[Output], opts: Lowering) -> Body {
+    if !opts.compact {
+        return lower_forms(outputs, false, opts.factor);
+    }
+    // The compact forms read better, but among many angles their combinations can cost more
+    // than the sharing they prevent: keep whichever evaluates with fewer operations (ties go
+    // to the compact forms).
+    let short = lower_forms(outputs, true, opts.factor);
+    let plain = lower_forms(outputs, false, opts.factor);
+    if plain.ops.arithmetic() < short.ops.arithmetic() {
+        plain
+    } else {
+        short
+    }
+}
+
+fn lower_forms(outputs: &[Output], use_compact: bool, factor: bool) -> Body {
     let exprs: Vec<Expr> = outputs
         .iter()
         .map(|o| {
-            let e = if opts.compact {
-                compact(o.expr)
-            } else {
-                o.expr
-            };
-            if opts.factor { horner(e) } else { e }
+            let e = if use_compact { compact(o.expr) } else { o.expr };
+            if factor { horner(e) } else { e }
         })
         .collect();
     // Reference counts over the DAG of all outputs.

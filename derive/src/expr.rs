@@ -88,7 +88,7 @@ pub struct Expr {
 
 struct Arena {
     nodes: Vec<Rc<Node>>,
-    memo: HashMap<Rc<Node>, u32>,
+    memo: crate::hash::FastMap<Rc<Node>, u32>,
 }
 
 thread_local! {
@@ -99,7 +99,7 @@ impl Arena {
     fn new() -> Arena {
         let mut a = Arena {
             nodes: Vec::new(),
-            memo: HashMap::new(),
+            memo: Default::default(),
         };
         // Ids 0 and 1 are the constants zero and one, so `Expr::ZERO`/`ONE` can be consts.
         a.intern(Node::Num(Rational::ZERO));

@@ -12,8 +12,22 @@ use crate::rational::Rational;
 
 type Term = (Vec<(Expr, i32)>, Rational);
 
-/// The expression rewritten as nested products and sums with fewer operations.
+/// The expression rewritten as nested products and sums with fewer operations. Results are
+/// cached per expression (per thread).
 pub fn horner(e: Expr) -> Expr {
+    thread_local! {
+        static CACHE: std::cell::RefCell<crate::hash::FastMap<Expr, Expr>> =
+            std::cell::RefCell::new(Default::default());
+    }
+    if let Some(r) = CACHE.with(|c| c.borrow().get(&e).copied()) {
+        return r;
+    }
+    let r = horner_uncached(e);
+    CACHE.with(|c| c.borrow_mut().insert(e, r));
+    r
+}
+
+fn horner_uncached(e: Expr) -> Expr {
     let terms: Vec<Term> = e
         .terms()
         .into_iter()

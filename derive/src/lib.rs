@@ -20,6 +20,7 @@ mod codegen;
 mod compact;
 mod emit;
 mod factor;
+mod hash;
 mod lagrange;
 mod system;
 

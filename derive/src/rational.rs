@@ -131,6 +131,12 @@ impl Rational {
 impl std::ops::Add for Rational {
     type Output = Rational;
     fn add(self, o: Rational) -> Rational {
+        if self.den == 1 && o.den == 1 {
+            return Rational {
+                num: checked(self.num.checked_add(o.num)),
+                den: 1,
+            };
+        }
         // Over the least common denominator, so sums of like fractions stay small.
         let g = gcd(self.den, o.den);
         let (a, b) = (self.den / g, o.den / g);
@@ -151,6 +157,12 @@ impl std::ops::Sub for Rational {
 impl std::ops::Mul for Rational {
     type Output = Rational;
     fn mul(self, o: Rational) -> Rational {
+        if self.den == 1 && o.den == 1 {
+            return Rational {
+                num: checked(self.num.checked_mul(o.num)),
+                den: 1,
+            };
+        }
         // Cross-reduce first: (a/b)(c/d) = (a/g1)(c/g2) / ((b/g2)(d/g1)).
         let g1 = gcd(self.num, o.den).max(1);
         let g2 = gcd(o.num, self.den).max(1);

@@ -12,7 +12,7 @@
 //! exactly when their normal forms are the same node. `M23 = 0` comes out as the literal zero.
 
 use std::cell::RefCell;
-use std::collections::{BTreeMap, HashMap};
+use std::collections::BTreeMap;
 use std::rc::Rc;
 
 use crate::expr::{Expr, Node};
@@ -25,7 +25,7 @@ type Mono = Vec<(u32, i32)>;
 type Poly = BTreeMap<Mono, Rational>;
 
 thread_local! {
-    static SIMPLIFIED: RefCell<HashMap<Expr, Expr>> = RefCell::new(HashMap::new());
+    static SIMPLIFIED: RefCell<crate::hash::FastMap<Expr, Expr>> = RefCell::new(Default::default());
 }
 
 /// The trigonometric normal form of `e` (see the module documentation).
@@ -60,9 +60,9 @@ fn from_poly(p: &Poly) -> Expr {
 
 #[derive(Default)]
 struct Ctx {
-    memo: HashMap<Expr, Rc<Poly>>,
+    memo: crate::hash::FastMap<Expr, Rc<Poly>>,
     /// For each `sin` atom, the id of the `cos` of the same argument.
-    partner: HashMap<u32, Option<u32>>,
+    partner: crate::hash::FastMap<u32, Option<u32>>,
 }
 
 fn constant(q: Rational) -> Poly {

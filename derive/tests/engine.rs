@@ -217,19 +217,23 @@ proptest! {
         let s = symbols();
         let e = build(&r, &s);
         let d = simplify(diff(e, s[k]));
-        // Central difference with Richardson extrapolation: error O(h^4).
+        // Central difference with Richardson extrapolation: error O(h^4). The difference of
+        // two step sizes estimates that error; the oracle is held to it, and cases it cannot
+        // resolve (fast oscillation) are discarded rather than judged.
         let f = |h: f64| {
             let mut y = x;
             y[k] += h;
             value_at(e, &y)
         };
         let fd = |h: f64| (f(h) - f(-h)) / (2.0 * h);
-        let h = 1e-3;
-        let rich = (4.0 * fd(h / 2.0) - fd(h)) / 3.0;
+        let rich = |h: f64| (4.0 * fd(h / 2.0) - fd(h)) / 3.0;
+        let (coarse, fine) = (rich(2e-3), rich(1e-3));
+        let estimate = (coarse - fine).abs();
         let exact = value_at(d, &x);
         let scale = scale_of(d, &x) + scale_of(simplify(e), &x);
-        prop_assert!((rich - exact).abs() <= 1e-6 * (1.0 + scale),
-            "d/d{} of {e}: exact {exact}, finite difference {rich}", NAMES[k]);
+        prop_assume!(estimate < 1e-4 * (1.0 + scale));
+        prop_assert!((fine - exact).abs() <= 1e-6 * (1.0 + scale) + 2.0 * estimate,
+            "d/d{} of {e}: exact {exact}, finite difference {fine} (estimate {estimate})", NAMES[k]);
     }
 
     #[test]
