@@ -375,27 +375,7 @@ impl Expr {
         if self == other {
             return Ordering::Equal;
         }
-        let (a, b) = (self.node(), other.node());
-        fn rank(n: &Node) -> u8 {
-            match n {
-                Node::Num(_) => 0,
-                Node::Sym(_) => 1,
-                Node::Mul(_) => 2,
-                Node::Add(_) => 3,
-                Node::Sin(_) => 4,
-                Node::Cos(_) => 5,
-            }
-        }
-        match (&*a, &*b) {
-            (Node::Num(x), Node::Num(y)) => x.cmp(y),
-            (Node::Sym(x), Node::Sym(y)) => {
-                (x.kind, &x.name, x.order).cmp(&(y.kind, &y.name, y.order))
-            }
-            (Node::Mul(x), Node::Mul(y)) => lex(x, y, |p, q| p.cmp(&q)),
-            (Node::Add(x), Node::Add(y)) => lex(x, y, |p, q| p.cmp(&q)),
-            (Node::Sin(x), Node::Sin(y)) | (Node::Cos(x), Node::Cos(y)) => x.structural_cmp(*y),
-            (x, y) => rank(x).cmp(&rank(y)),
-        }
+        ARENA.with(|a| cmp_nodes(&a.borrow().nodes, self.id, other.id))
     }
 
     /// Whether `sym` (a symbol) occurs in the expression.
@@ -436,9 +416,34 @@ impl Expr {
     }
 }
 
-fn lex<T: Copy>(x: &[(Expr, T)], y: &[(Expr, T)], second: impl Fn(T, T) -> Ordering) -> Ordering {
+/// The structural order on nodes of one arena, borrowed once for the whole comparison.
+fn cmp_nodes(nodes: &[Rc<Node>], x: u32, y: u32) -> Ordering {
+    if x == y {
+        return Ordering::Equal;
+    }
+    fn rank(n: &Node) -> u8 {
+        match n {
+            Node::Num(_) => 0,
+            Node::Sym(_) => 1,
+            Node::Mul(_) => 2,
+            Node::Add(_) => 3,
+            Node::Sin(_) => 4,
+            Node::Cos(_) => 5,
+        }
+    }
+    match (&*nodes[x as usize], &*nodes[y as usize]) {
+        (Node::Num(a), Node::Num(b)) => a.cmp(b),
+        (Node::Sym(a), Node::Sym(b)) => (a.kind, &a.name, a.order).cmp(&(b.kind, &b.name, b.order)),
+        (Node::Mul(a), Node::Mul(b)) => lex(nodes, a, b),
+        (Node::Add(a), Node::Add(b)) => lex(nodes, a, b),
+        (Node::Sin(a), Node::Sin(b)) | (Node::Cos(a), Node::Cos(b)) => cmp_nodes(nodes, a.id, b.id),
+        (a, b) => rank(a).cmp(&rank(b)),
+    }
+}
+
+fn lex<T: Copy + Ord>(nodes: &[Rc<Node>], x: &[(Expr, T)], y: &[(Expr, T)]) -> Ordering {
     for (p, q) in x.iter().zip(y.iter()) {
-        let o = p.0.structural_cmp(q.0).then_with(|| second(p.1, q.1));
+        let o = cmp_nodes(nodes, p.0.id, q.0.id).then_with(|| p.1.cmp(&q.1));
         if o != Ordering::Equal {
             return o;
         }

@@ -55,19 +55,18 @@ fn build(mut terms: Vec<Term>) -> Expr {
         }
         return Expr::sum_of([(build(terms), g)]);
     }
-    // The base (with positive exponent) that occurs in the most terms.
+    // The base (with positive exponent) that occurs in the most terms; ties go to the first
+    // in the structural order, so the choice does not depend on the map's iteration order.
+    let mut counts: crate::hash::FastMap<Expr, usize> = Default::default();
+    for (f, _) in &terms {
+        for &(b, x) in f {
+            if x > 0 {
+                *counts.entry(b).or_insert(0) += 1;
+            }
+        }
+    }
     let mut best: Option<(Expr, usize)> = None;
-    let mut bases: Vec<Expr> = terms
-        .iter()
-        .flat_map(|(f, _)| f.iter().filter(|(_, x)| *x > 0).map(|(b, _)| *b))
-        .collect();
-    bases.sort_by(|a, b| a.structural_cmp(*b));
-    bases.dedup();
-    for b in bases {
-        let n = terms
-            .iter()
-            .filter(|(f, _)| f.iter().any(|(fb, x)| *fb == b && *x > 0))
-            .count();
+    for (&b, &n) in &counts {
         let better = match best {
             None => true,
             Some((bb, bn)) => n > bn || (n == bn && b.structural_cmp(bb) == Ordering::Less),
