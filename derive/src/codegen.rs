@@ -256,11 +256,18 @@ fn outputs_of(label: &str, exprs: &[Expr]) -> Vec<Output> {
         .collect()
 }
 
+/// Formulas longer than this many terms are summarized in doc comments (the Markdown
+/// rendering of checked-in models has them in full).
+const DOC_TERMS: usize = 60;
+
 fn formula_doc(title: &str, names: &[String], exprs: &[Expr]) -> String {
     let mut s = format!("{title}\n\n```text\n");
     for (n, &e) in names.iter().zip(exprs) {
         let (factor, rest) = crate::common_factor(crate::compact(e));
-        if factor.is_one() || rest.terms().len() < 2 {
+        let terms = rest.terms().len();
+        if terms > DOC_TERMS {
+            s.push_str(&format!("{n} = ({terms} terms: too long to read here)\n"));
+        } else if factor.is_one() || terms < 2 {
             s.push_str(&format!("{n} = {}\n", factor * rest));
         } else {
             s.push_str(&format!("{n} = {factor}*({rest})\n"));

@@ -2,7 +2,37 @@
 
 use std::process::ExitCode;
 
-use xtask::{generate, project_root, stale_files, write_files};
+use std::path::{Path, PathBuf};
+
+use xtask::{generate, generate_chain_crate, project_root, stale_files, write_files};
+
+/// `chain K [--out DIR]`.
+fn chain(root: &Path, args: &[String]) -> Result<PathBuf, String> {
+    let k: usize = match args.first() {
+        Some(a) => a
+            .parse()
+            .map_err(|_| format!("chain: K must be a whole number, got `{a}`"))?,
+        None => return Err("chain: missing K".into()),
+    };
+    if !(1..=40).contains(&k) {
+        return Err(format!("chain: K = {k} is out of range 1..=40"));
+    }
+    let out = match &args[1..] {
+        [] => root.join(format!("target/generated-chain{k}")),
+        [flag, dir] if flag == "--out" => PathBuf::from(dir),
+        other => return Err(format!("chain: unexpected arguments {other:?}")),
+    };
+    for f in generate_chain_crate(k) {
+        let path = out.join(&f.path);
+        if let Some(parent) = path.parent() {
+            std::fs::create_dir_all(parent)
+                .map_err(|e| format!("cannot create {}: {e}", parent.display()))?;
+        }
+        std::fs::write(&path, &f.contents)
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    }
+    Ok(out)
+}
 
 const USAGE: &str = "usage: cargo xtask <command>
 
@@ -10,7 +40,10 @@ commands:
   regen    derive every model and write generated/
   check    fail when the checked-in generated/ differs from what regen would write
   stats    print, per generated function, operations before and after CSE, sin/cos calls
-           and lines of code";
+           and lines of code
+  chain K [--out DIR]
+           derive the rope as a chain of K links (1 <= K <= 40) and write it as a standalone
+           crate `harbor-eom-chainK` in DIR (default target/generated-chainK); it is not checked in";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -71,6 +104,16 @@ fn main() -> ExitCode {
             }
             ExitCode::SUCCESS
         }
+        Some("chain") => match chain(&root, &args[1..]) {
+            Ok(dir) => {
+                println!("wrote {}", dir.display());
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}\n\n{USAGE}");
+                ExitCode::FAILURE
+            }
+        },
         _ => {
             eprintln!("{USAGE}");
             ExitCode::FAILURE
