@@ -9,19 +9,20 @@ use std::io::Read;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use derive::FunctionStats;
-
 /// One derivation of the chain of `k` links, timed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct OursRow {
     pub k: usize,
     /// model built and M, c derived (s)
     pub derive_s: f64,
-    /// Rust emitted and formatted (s)
+    /// `mass_matrix_and_bias` alone emitted and formatted (s): what the peers generate
     pub emit_s: f64,
-    /// arithmetic operations after CSE of `mass_matrix` + `bias`
+    /// the whole generated module (every function, doc comments) emitted and formatted (s),
+    /// after `emit_s`
+    pub module_s: f64,
+    /// arithmetic operations after CSE of `mass_matrix_and_bias` (M and c in one function)
     pub arithmetic: usize,
-    /// sin/cos evaluations of `mass_matrix` + `bias` (`sin_cos` counts two)
+    /// sin/cos evaluations of `mass_matrix_and_bias` (`sin_cos` counts two)
     pub trig: usize,
     /// the same before CSE
     pub arithmetic_before_cse: usize,
@@ -30,10 +31,11 @@ pub struct OursRow {
 impl OursRow {
     fn to_line(&self) -> String {
         format!(
-            "ours-row {} {:e} {:e} {} {} {}",
+            "ours-row {} {:e} {:e} {:e} {} {} {}",
             self.k,
             self.derive_s,
             self.emit_s,
+            self.module_s,
             self.arithmetic,
             self.trig,
             self.arithmetic_before_cse
@@ -46,6 +48,7 @@ impl OursRow {
             k: it.next()?.parse().ok()?,
             derive_s: it.next()?.parse().ok()?,
             emit_s: it.next()?.parse().ok()?,
+            module_s: it.next()?.parse().ok()?,
             arithmetic: it.next()?.parse().ok()?,
             trig: it.next()?.parse().ok()?,
             arithmetic_before_cse: it.next()?.parse().ok()?,
@@ -59,24 +62,19 @@ pub fn run_one(k: usize) -> String {
     let sys = model::chain(k);
     let eom = sys.equations_of_motion();
     let t1 = Instant::now();
-    let module = derive::emit_system(&sys, &eom);
+    let (source, mc) = derive::emit_mass_matrix_and_bias(&sys, &eom);
     let t2 = Instant::now();
-    let pick =
-        |name: &str| -> Option<&FunctionStats> { module.stats.iter().find(|f| f.name == name) };
-    let (mut arithmetic, mut trig, mut before) = (0, 0, 0);
-    for f in [pick("mass_matrix"), pick("bias")].into_iter().flatten() {
-        arithmetic += f.after_cse.arithmetic();
-        trig += f.after_cse.trig;
-        before += f.before_cse.arithmetic();
-    }
-    std::hint::black_box(&module.source);
+    let module = derive::emit_system(&sys, &eom);
+    let t3 = Instant::now();
+    std::hint::black_box((&source, &module.source));
     OursRow {
         k,
         derive_s: (t1 - t0).as_secs_f64(),
         emit_s: (t2 - t1).as_secs_f64(),
-        arithmetic,
-        trig,
-        arithmetic_before_cse: before,
+        module_s: (t3 - t2).as_secs_f64(),
+        arithmetic: mc.after_cse.arithmetic(),
+        trig: mc.after_cse.trig,
+        arithmetic_before_cse: mc.before_cse.arithmetic(),
     }
     .to_line()
 }

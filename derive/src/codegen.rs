@@ -277,6 +277,40 @@ fn formula_doc(title: &str, names: &[String], exprs: &[Expr]) -> String {
     s
 }
 
+/// Only `mass_matrix_and_bias` of one system, formatted: what peers' code generators emit
+/// for M and c, for measuring like with like.
+pub fn emit_mass_matrix_and_bias(sys: &System, eom: &EquationsOfMotion) -> (String, FunctionStats) {
+    let n = sys.coordinates.len();
+    let ctx = Ctx { sys, n };
+    let mut out = Vec::new();
+    for i in 0..n {
+        for j in 0..n {
+            out.push(Output {
+                label: format!("m{}{}", i + 1, j + 1),
+                expr: eom.mass_matrix[i][j],
+            });
+        }
+    }
+    out.extend(outputs_of("c", &eom.bias));
+    let all = Args {
+        q: true,
+        q_d: true,
+        s: true,
+        u: false,
+    };
+    let f = function(
+        &ctx,
+        "mass_matrix_and_bias",
+        "M and c.",
+        all,
+        &out,
+        Ret::MatrixAndVector,
+    );
+    let source = format_file(f.tokens).expect("function is valid Rust");
+    let lines = function_lines(&source, "mass_matrix_and_bias");
+    (source, FunctionStats { lines, ..f.stats })
+}
+
 /// Emit the module of one system.
 pub fn emit_system(sys: &System, eom: &EquationsOfMotion) -> Module {
     let n = sys.coordinates.len();

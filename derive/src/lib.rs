@@ -24,7 +24,9 @@ mod hash;
 mod lagrange;
 mod system;
 
-pub use codegen::{FunctionStats, HEADER, Module, emit_root, emit_system};
+pub use codegen::{
+    FunctionStats, HEADER, Module, emit_mass_matrix_and_bias, emit_root, emit_system,
+};
 pub use compact::compact;
 pub use emit::{Body, Lowering, OpCount, Output, format_file, lower, tree_ops};
 pub use factor::horner;

@@ -85,9 +85,11 @@ fn measure_ours(opt: &Options) -> (Vec<OursRow>, Option<String>) {
         let mut row = runs[0].clone();
         row.derive_s = median(runs.iter().map(|r| r.derive_s).collect());
         row.emit_s = median(runs.iter().map(|r| r.emit_s).collect());
+        row.module_s = median(runs.iter().map(|r| r.module_s).collect());
         eprintln!(
-            "ours K={k:2}: derive {:.3} s, emit {:.3} s, M + c {} arithmetic, {} sin/cos after cse",
-            row.derive_s, row.emit_s, row.arithmetic, row.trig
+            "ours K={k:2}: derive {:.3} s, emit M + c {:.3} s (whole module {:.3} s more), \
+             M + c {} arithmetic, {} sin/cos after cse",
+            row.derive_s, row.emit_s, row.module_s, row.arithmetic, row.trig
         );
         rows.push(row);
     }
@@ -175,8 +177,9 @@ fn main() {
         );
     }
     println!(
-        "ours: arith/trig = operations of mass_matrix + bias after CSE (sin_cos counts two); \
-         casadi: instructions of its SX function for M + c, plain and with cse"
+        "ours: emit = mass_matrix_and_bias alone (M and c, as the peers emit); arith/trig = its \
+         operations after CSE (sin_cos counts two); casadi: instructions of its SX function for \
+         M + c, plain and with cse"
     );
     if let Some(s) = stopped {
         println!("ours stopped: {s}");
