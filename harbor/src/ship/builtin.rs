@@ -156,8 +156,14 @@ impl Default for BuiltinVessel {
 }
 
 impl BuiltinVessel {
-    /// Builds the vessel (a few tens of milliseconds: the damping table).
+    /// The vessel. It is computed once per process (the tables take a fraction of a second
+    /// in an optimised build, seconds in an unoptimised one) and cloned after that.
     pub fn new() -> Self {
+        static CACHE: std::sync::OnceLock<BuiltinVessel> = std::sync::OnceLock::new();
+        CACHE.get_or_init(Self::compute).clone()
+    }
+
+    fn compute() -> Self {
         let mut cells = Vec::new();
         let mut patches = Vec::new();
         let width = PONTOON_Y.1 - PONTOON_Y.0;
@@ -356,12 +362,17 @@ impl BuiltinVessel {
         let mut b = [[0.0; 6]; 6];
         let factor = omega * k / (4.0 * std::f64::consts::PI * RHO * GRAVITY * GRAVITY)
             * (2.0 * std::f64::consts::PI / nb as f64);
-        for m in 0..nb {
+        // The hull is symmetric about the x-z plane: X_i(360 - beta) = s_i X_i(beta) with
+        // s = +1 for surge, heave, pitch and -1 for sway, roll, yaw. Headings 0 to 180 suffice;
+        // the pair (beta, 360 - beta) adds (1 + s_i s_j) Re(X_i conj X_j).
+        const S: [f64; 6] = [1.0, -1.0, 1.0, -1.0, 1.0, -1.0];
+        for m in 0..=nb / 2 {
             let beta = 360.0 * m as f64 / nb as f64;
             let x = self.excitation(omega, beta);
+            let pair = if m == 0 || 2 * m == nb { 0.5 } else { 1.0 };
             for i in 0..6 {
                 for j in 0..6 {
-                    b[i][j] += factor * (x[i] * x[j].conj()).re;
+                    b[i][j] += factor * pair * (1.0 + S[i] * S[j]) * (x[i] * x[j].conj()).re;
                 }
             }
         }
