@@ -184,40 +184,109 @@ fn headings_above_180_by_symmetry_and_no_extrapolation() {
     assert!((m - mean).norm() < 1e-15);
 }
 
-/// The built-in vessel against WAMIT in sea state 3: within a factor of two wherever the
-/// WAMIT motion is not negligible, and the same heading order for roll and pitch.
-#[test]
-fn builtin_within_factor_two_of_wamit() {
-    let Some(t) = table() else { return };
-    let w: Vec<[f64; 3]> = HEADINGS
+/// Headings from head to beam sea (the hull is symmetric fore and aft and about the x-z
+/// plane, so these cover every heading).
+const ORDER_HEADINGS: [f64; 7] = [180.0, 165.0, 150.0, 135.0, 120.0, 105.0, 90.0];
+
+fn sigmas(rao: &dyn RaoSource) -> Vec<[f64; 3]> {
+    ORDER_HEADINGS
         .iter()
-        .map(|&h| spectral_sigmas(&sea_state_3(), t, h).to_array())
-        .collect();
-    let b: Vec<[f64; 3]> = HEADINGS
-        .iter()
-        .map(|&h| spectral_sigmas(&sea_state_3(), builtin(), h).to_array())
-        .collect();
+        .map(|&h| spectral_sigmas(&sea_state_3(), rao, h).to_array())
+        .collect()
+}
+
+/// Pairs of headings (i, j) whose sea-state-3 sigma of `motion` differ in their order
+/// between WAMIT (`w`) and the built-in vessel (`b`), among the pairs where WAMIT's values
+/// are not negligible (1 % of the largest) and differ by more than 10 %.
+fn order_disagreements(w: &[[f64; 3]], b: &[[f64; 3]], motion: usize) -> Vec<(f64, f64)> {
+    let largest = w.iter().map(|x| x[motion]).fold(0.0, f64::max);
+    let mut out = Vec::new();
+    for i in 0..w.len() {
+        for j in i + 1..w.len() {
+            let (wi, wj) = (w[i][motion], w[j][motion]);
+            if wi.min(wj) < 0.01 * largest || wi.max(wj) < 1.1 * wi.min(wj) {
+                continue;
+            }
+            if (wi > wj) != (b[i][motion] > b[j][motion]) {
+                out.push((ORDER_HEADINGS[i], ORDER_HEADINGS[j]));
+            }
+        }
+    }
+    out
+}
+
+fn check_factor_two(headings: &[f64], w: &[[f64; 3]], b: &[[f64; 3]]) {
     for m in 0..3 {
         let largest = w.iter().map(|x| x[m]).fold(0.0, f64::max);
-        for h in 0..3 {
+        for h in 0..w.len() {
             if w[h][m] > 0.01 * largest {
                 let r = b[h][m] / w[h][m];
                 assert!(
                     (0.5..2.0).contains(&r),
                     "motion {m} heading {}: ratio {r}",
-                    HEADINGS[h]
+                    headings[h]
+                );
+            } else {
+                assert!(
+                    b[h][m] < 0.01 * largest,
+                    "motion {m} heading {}",
+                    headings[h]
                 );
             }
         }
     }
+}
+
+/// The built-in vessel against WAMIT in sea state 3 at the headings (head,
+/// quartering, beam): within a factor of two wherever the WAMIT motion is not negligible
+/// (1 % of its largest over these headings), negligible where WAMIT's is.
+#[test]
+fn builtin_within_factor_two_of_wamit() {
+    let Some(t) = table() else { return };
+    let s = |rao: &dyn RaoSource| -> Vec<[f64; 3]> {
+        HEADINGS
+            .iter()
+            .map(|&h| spectral_sigmas(&sea_state_3(), rao, h).to_array())
+            .collect()
+    };
+    check_factor_two(&HEADINGS, &s(t), &s(builtin()));
+}
+
+/// The same at every 15 deg from head to beam sea. Fails for roll at 165 deg (ratio 0.45):
+/// docs/ship-motion.md says why. Run with `--ignored`.
+#[test]
+#[ignore]
+fn builtin_within_factor_two_of_wamit_every_15_deg() {
+    let Some(t) = table() else { return };
+    check_factor_two(&ORDER_HEADINGS, &sigmas(t), &sigmas(builtin()));
+}
+
+/// Roll and pitch: the heading order of the sea-state-3 sigmas is WAMIT's, pair by pair.
+#[test]
+fn builtin_roll_and_pitch_heading_order_is_wamits() {
+    let Some(t) = table() else { return };
+    let (w, b) = (sigmas(t), sigmas(builtin()));
     for m in [1, 2] {
-        let order = |x: &Vec<[f64; 3]>| {
-            let mut idx = [0usize, 1, 2];
-            idx.sort_by(|&i, &j| x[j][m].total_cmp(&x[i][m]));
-            idx
-        };
-        assert_eq!(order(&w), order(&b), "heading order of motion {m}");
+        let d = order_disagreements(&w, &b, m);
+        assert!(
+            d.is_empty(),
+            "motion {m}: order differs for heading pairs {d:?}"
+        );
     }
+}
+
+/// Heave: the heading order is not WAMIT's yet (docs/ship-motion.md says why: the
+/// excitation in head and oblique seas at 6 to 9 s). Run with `--ignored` to see the pairs.
+#[test]
+#[ignore]
+fn builtin_heave_heading_order_is_wamits() {
+    let Some(t) = table() else { return };
+    let (w, b) = (sigmas(t), sigmas(builtin()));
+    for (i, h) in ORDER_HEADINGS.iter().enumerate() {
+        println!("heave {h}: WAMIT {:.5} built-in {:.5}", w[i][0], b[i][0]);
+    }
+    let d = order_disagreements(&w, &b, 0);
+    assert!(d.is_empty(), "heave: order differs for heading pairs {d:?}");
 }
 
 fn parse_err(text: &str) -> String {
