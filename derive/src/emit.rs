@@ -66,10 +66,20 @@ fn own_ops(e: Expr) -> OpCount {
         Node::Sin(_) | Node::Cos(_) => c.trig = 1,
         Node::Add(terms) => {
             c.add = terms.len().saturating_sub(1);
-            c.mul = terms
-                .iter()
-                .filter(|(t, q)| !t.is_one() && !q.abs().is_one())
-                .count();
+            // As emitted: `2.0 * t`, `0.5 * t`, `t / 3.0`, `2.0 * t / 3.0`.
+            for (t, q) in terms.iter() {
+                let a = q.abs();
+                if t.is_one() || a.is_one() {
+                    continue;
+                }
+                let d = a.denom();
+                if a.is_integer() || d & (d - 1) == 0 {
+                    c.mul += 1;
+                } else {
+                    c.div += 1;
+                    c.mul += usize::from(a.numer() != 1);
+                }
+            }
         }
         Node::Mul(factors) => {
             let num: i32 = factors.iter().filter(|f| f.1 > 0).map(|f| f.1).sum();
@@ -158,14 +168,48 @@ pub fn lower(outputs: &[Output], opts: Lowering) -> Body {
     }
     // The compact forms read better, but among many angles their combinations can cost more
     // than the sharing they prevent: keep whichever evaluates with fewer operations (ties go
-    // to the compact forms).
-    let short = lower_forms(outputs, true, opts.factor);
-    let plain = lower_forms(outputs, false, opts.factor);
-    if plain.ops.arithmetic() < short.ops.arithmetic() {
-        plain
-    } else {
-        short
+    // to the compact forms). Counting is cheap; only the winner is lowered to tokens.
+    let form = |use_compact: bool| -> Vec<Expr> {
+        outputs
+            .iter()
+            .map(|o| {
+                let e = if use_compact { compact(o.expr) } else { o.expr };
+                if opts.factor { horner(e) } else { e }
+            })
+            .collect()
+    };
+    let short = cse_ops(&form(true));
+    let plain = cse_ops(&form(false));
+    lower_forms(outputs, short <= plain, opts.factor)
+}
+
+/// Arithmetic operations of the outputs with every distinct node evaluated once: what
+/// [`lower`] emits (sines and cosines of angle combinations from their expansions).
+fn cse_ops(exprs: &[Expr]) -> usize {
+    let mut seen = std::collections::HashSet::new();
+    let mut stack: Vec<Expr> = exprs.to_vec();
+    let mut ops = OpCount::default();
+    while let Some(e) = stack.pop() {
+        if !seen.insert(e) {
+            continue;
+        }
+        if let Node::Sin(a) | Node::Cos(a) = &*e.node()
+            && a.as_symbol().is_none()
+            && angle_name(*a).is_some()
+        {
+            stack.push(horner(simplify(e)));
+            continue;
+        }
+        if !is_trig_of_symbol(e) {
+            ops.plus(own_ops(e));
+        }
+        stack.extend(e.children());
     }
+    ops.arithmetic()
+}
+
+fn is_trig_of_symbol(e: Expr) -> bool {
+    matches!(&*e.node(), Node::Sin(a) | Node::Cos(a) if a.as_symbol().is_some())
 }
 
 fn lower_forms(outputs: &[Output], use_compact: bool, factor: bool) -> Body {
@@ -273,7 +317,14 @@ fn lower_forms(outputs: &[Output], use_compact: bool, factor: bool) -> Body {
             let (tokens, _) = tokens_of(n, &names, true);
             let ident = format_ident!("{}", name);
             lets.push(quote! { let #ident = #tokens; });
-            ops.plus(own_ops(n));
+            // The node's own operations and those of its children evaluated inline.
+            let mut own = own_ops(n);
+            for ch in n.children() {
+                if !names.contains_key(&ch) {
+                    own.plus(unshared_ops(ch, &names));
+                }
+            }
+            ops.plus(own);
             names.insert(n, name);
         }
         let (tokens, _) = tokens_of(e, &names, false);

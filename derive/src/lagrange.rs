@@ -1,6 +1,6 @@
 //! Lagrange's method: from the energies to `M(q, s) q'' + c(q, q', s, s', s'') = f`.
 
-use crate::calculus::{diff, dt, subs};
+use crate::calculus::{diff, dt};
 use crate::expr::{Expr, SymbolKind};
 use crate::rational::Rational;
 use crate::trig::simplify;
@@ -109,24 +109,44 @@ impl LagrangesMethod {
     /// Form the equations `M q'' + c = f`. Rows are not divided or rescaled.
     pub fn form_lagranges_equations(&self) -> EquationsOfMotion {
         let el = self.euler_lagrange();
-        let accel_zero: Vec<(Expr, Expr)> = self
-            .coordinates
-            .iter()
-            .map(|c| (c.qdd, Expr::ZERO))
-            .collect();
-        let mass_matrix = el
-            .iter()
-            .map(|&row| {
-                self.coordinates
-                    .iter()
-                    .map(|c| simplify(diff(row, c.qdd)))
-                    .collect()
-            })
-            .collect();
-        let bias: Vec<Expr> = el
-            .iter()
-            .map(|&row| simplify(subs(row, &accel_zero)))
-            .collect();
+        let n = self.coordinates.len();
+        // Each row is linear in the accelerations: split its terms (in normal form) by the
+        // acceleration they carry. M_ij collects the terms with q_j'' (divided by it), c_i the
+        // terms with none. Sub-sums of a normal form, divided by an atom they all contain, are
+        // themselves in normal form, so no further simplification is needed.
+        let mut mass_matrix = vec![vec![Expr::ZERO; n]; n];
+        let mut bias = Vec::with_capacity(n);
+        for (i, &row) in el.iter().enumerate() {
+            let mut m_terms: Vec<Vec<(Expr, Rational)>> = vec![Vec::new(); n];
+            let mut c_terms = Vec::new();
+            for (t, c) in row.terms() {
+                let factors = if t.is_one() { Vec::new() } else { t.factors() };
+                let hits: Vec<usize> = (0..n)
+                    .filter(|&j| factors.iter().any(|(b, _)| *b == self.coordinates[j].qdd))
+                    .collect();
+                match hits.as_slice() {
+                    [] => c_terms.push((t, c)),
+                    [j] => {
+                        let rest: Vec<(Expr, i32)> = factors
+                            .iter()
+                            .filter(|(b, _)| *b != self.coordinates[*j].qdd)
+                            .copied()
+                            .collect();
+                        let x = factors
+                            .iter()
+                            .find(|(b, _)| *b == self.coordinates[*j].qdd)
+                            .map(|f| f.1);
+                        assert_eq!(x, Some(1), "row {i} is not linear in the accelerations");
+                        m_terms[*j].push((Expr::product_of(rest), c));
+                    }
+                    _ => panic!("row {i} has a product of accelerations: {t}"),
+                }
+            }
+            for (j, terms) in m_terms.into_iter().enumerate() {
+                mass_matrix[i][j] = Expr::sum_of(terms);
+            }
+            bias.push(Expr::sum_of(c_terms));
+        }
         let mut parts = BiasParts {
             coriolis: Vec::new(),
             gravity: Vec::new(),

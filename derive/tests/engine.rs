@@ -19,6 +19,7 @@ fn symbols() -> Vec<Expr> {
 enum Recipe {
     Sym(usize),
     Int(i64),
+    Frac(i64, i64),
     Add(Box<Recipe>, Box<Recipe>),
     Sub(Box<Recipe>, Box<Recipe>),
     Mul(Box<Recipe>, Box<Recipe>),
@@ -33,6 +34,7 @@ fn recipe() -> impl Strategy<Value = Recipe> {
     let leaf = prop_oneof![
         (0..NAMES.len()).prop_map(Recipe::Sym),
         (-3i64..4).prop_map(Recipe::Int),
+        (-3i64..4, 1i64..4).prop_map(|(p, q)| Recipe::Frac(p, q)),
         (
             any::<bool>(),
             0..NAMES.len(),
@@ -58,6 +60,7 @@ fn build(r: &Recipe, s: &[Expr]) -> Expr {
     match r {
         Recipe::Sym(i) => s[*i],
         Recipe::Int(n) => Expr::int(*n),
+        Recipe::Frac(p, q) => Expr::rational(*p, *q),
         Recipe::Add(a, b) => build(a, s) + build(b, s),
         Recipe::Sub(a, b) => build(a, s) - build(b, s),
         Recipe::Mul(a, b) => build(a, s) * build(b, s),
@@ -139,6 +142,56 @@ fn run_emitted(outputs: &[Output], env: &HashMap<String, f64>) -> Vec<f64> {
         }
     }
     out
+}
+
+/// Arithmetic operations in emitted code, counted on the syn tree: binary `+ - * /` between
+/// non-constant operands, and `n - 1` multiplications per `powi(n)`.
+fn count_ops(outputs: &[Output]) -> (usize, usize) {
+    let body = lower(outputs, Lowering::default());
+    let lets = &body.lets;
+    let results = &body.results;
+    let block: syn::Block =
+        syn::parse2(quote::quote! { { #(#lets)* (#(#results,)*) } }).expect("emitted code parses");
+    fn constant(e: &syn::Expr) -> bool {
+        match e {
+            syn::Expr::Lit(_) => true,
+            syn::Expr::Paren(p) => constant(&p.expr),
+            syn::Expr::Unary(u) => constant(&u.expr),
+            syn::Expr::Binary(b) => constant(&b.left) && constant(&b.right),
+            _ => false,
+        }
+    }
+    fn walk(e: &syn::Expr) -> usize {
+        match e {
+            syn::Expr::Binary(b) => {
+                let own = usize::from(!(constant(&b.left) && constant(&b.right)));
+                own + walk(&b.left) + walk(&b.right)
+            }
+            syn::Expr::Paren(p) => walk(&p.expr),
+            syn::Expr::Unary(u) => walk(&u.expr),
+            syn::Expr::MethodCall(m) => {
+                let n = match (m.method.to_string().as_str(), m.args.first()) {
+                    ("powi", Some(syn::Expr::Lit(l))) => match &l.lit {
+                        syn::Lit::Int(i) => i.base10_parse::<usize>().expect("int") - 1,
+                        _ => 0,
+                    },
+                    _ => 0,
+                };
+                n + walk(&m.receiver)
+            }
+            syn::Expr::Tuple(t) => t.elems.iter().map(walk).sum(),
+            _ => 0,
+        }
+    }
+    let mut n = 0;
+    for stmt in &block.stmts {
+        match stmt {
+            syn::Stmt::Local(l) => n += walk(&l.init.as_ref().expect("init").expr),
+            syn::Stmt::Expr(e, _) => n += walk(e),
+            _ => {}
+        }
+    }
+    (n, body.ops.arithmetic())
 }
 
 fn interp(e: &syn::Expr, env: &HashMap<String, f64>) -> f64 {
@@ -248,6 +301,8 @@ proptest! {
         ];
         let env: HashMap<String, f64> =
             NAMES.iter().zip(x.iter()).map(|(n, v)| (n.to_string(), *v)).collect();
+        let (counted, reported) = count_ops(&outputs);
+        prop_assert_eq!(counted, reported, "reported operation count differs from the code");
         let got = run_emitted(&outputs, &env);
         for (o, g) in outputs.iter().zip(&got) {
             let want = value_at(o.expr, &x);

@@ -68,9 +68,10 @@ pub fn mass_matrix(p: &Params, q: &Vector3<f64>, s: &ShipMotion) -> Matrix3<f64>
     let (s_phi, c_phi) = phi.sin_cos();
     let (s_psi, c_psi) = psi.sin_cos();
     let (s_theta, c_theta) = theta.sin_cos();
-    let m12_0 = l * m_p
-        * ((s_delta * s_psi + c_delta * c_psi) * s_theta * s_phi + c_theta * c_phi);
-    let m13_0 = l * m_p * (s_delta * c_psi - s_psi * c_delta) * s_phi * c_theta;
+    let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
+    let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
+    let m12_0 = l * m_p * (s_theta * s_phi * c_delta_m_psi + c_theta * c_phi);
+    let m13_0 = l * m_p * s_phi * s_delta_m_psi * c_theta;
     Matrix3::new(
         m_p + m_t,
         m12_0,
@@ -185,14 +186,14 @@ pub fn coriolis(
     let (s_phi, c_phi) = phi.sin_cos();
     let (s_psi, c_psi) = psi.sin_cos();
     let (s_theta, c_theta) = theta.sin_cos();
-    let c1_0 = s_delta * s_psi + c_delta * c_psi;
+    let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
+    let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
     Vector3::new(
         l * m_p
-            * ((delta_d
-                * (delta_d * c1_0 * c_theta
-                    + 2.0 * theta_d * (s_psi * c_delta - s_delta * c_psi) * s_theta)
-                + theta_d.powi(2) * c1_0 * c_theta) * s_phi
-                - theta_d.powi(2) * s_theta * c_phi),
+            * (delta_d.powi(2) * s_phi * c_theta * c_delta_m_psi
+                + theta_d
+                    * (theta_d * (s_phi * c_theta * c_delta_m_psi - s_theta * c_phi)
+                        - 2.0 * delta_d * s_theta * s_phi * s_delta_m_psi)),
         l.powi(2) * m_p * delta_d.powi(2) * s_theta * c_theta,
         -2.0 * l.powi(2) * m_p * delta_d * theta_d * s_theta * c_theta,
     )
@@ -256,38 +257,32 @@ pub fn ship_excitation(
     let (s_phi, c_phi) = phi.sin_cos();
     let (s_psi, c_psi) = psi.sin_cos();
     let (s_theta, c_theta) = theta.sin_cos();
-    let c1_0 = h * phi_dd;
-    let c1_1 = phi_d.powi(2);
-    let c1_2 = x * psi_dd;
-    let c1_3 = y * (psi_d.powi(2) * (c_phi.powi(2) - 1.0) - c1_1) - c1_0
-        + (z_dd * c_psi - h * psi_d.powi(2) * c_phi - c1_2) * s_phi;
+    let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
+    let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
+    let c1_0 = m_p + m_t;
+    let c1_1 = x * psi_dd;
+    let c1_2 = h * c_phi + y * s_phi;
+    let c1_3 = z_dd * c_psi - c1_1 - psi_d.powi(2) * c1_2;
     let c2_0 = y_d * s_phi;
     let c2_1 = h * s_phi;
     let c2_2 = y * c_phi;
-    let c2_3 = h * c_phi + y * s_phi;
+    let c2_3 = phi_d.powi(2);
     let c2_4 = psi_d.powi(2);
-    let c2_5 = c1_1 + c2_4;
-    let c2_6 = (c1_0 + y * c2_5) * s_phi;
-    let c2_7 = y * phi_dd;
-    let c2_8 = y_d * phi_d;
-    let c2_9 = (h * (-c1_1 - c2_4) + c2_7 + 2.0 * c2_8) * c_phi - c1_2 - c2_6;
-    let c2_10 = x * psi_d;
-    let c2_11 = psi_dd * c2_3;
-    let c2_12 = psi_d * (c2_10 - 2.0 * c2_0 + phi_d * (2.0 * c2_1 - 2.0 * c2_2)) - c2_11;
-    let c2_13 = z_dd + c2_9 * c_psi + c2_12 * s_psi;
+    let c2_5 = (h * (-c2_3 - c2_4) + y * phi_dd + 2.0 * y_d * phi_d) * c_phi - c1_1
+        - (h * phi_dd + y * (c2_3 + c2_4)) * s_phi;
+    let c2_6 = x * psi_d;
+    let c2_7 = psi_dd * c1_2;
     Vector3::new(
-        m_p * c1_3 + m_t * c1_3,
+        (m_p * c1_3 + m_t * c1_3) * s_phi - h * phi_dd * c1_0 - y * phi_d.powi(2) * c1_0,
         l * m_p
-            * ((phi_d * (phi_d * (c2_1 - c2_2) - 2.0 * c2_0) - phi_dd * c2_3) * c_theta
-                + (c2_13 * c_delta
-                    + (c2_9 * s_psi
-                        + (psi_d
-                            * (2.0 * c2_0 - c2_10 + phi_d * (2.0 * c2_2 - 2.0 * c2_1))
-                            + c2_11) * c_psi) * s_delta) * s_theta),
+            * ((phi_d * (phi_d * (c2_1 - c2_2) - 2.0 * c2_0) - phi_dd * c1_2) * c_theta
+                + (z_dd * c_delta + c2_5 * c_delta_m_psi
+                    + (psi_d * (2.0 * c2_0 - c2_6 + phi_d * (2.0 * c2_2 - 2.0 * c2_1))
+                        + c2_7) * s_delta_m_psi) * s_theta),
         l * m_p
-            * (c2_13 * s_delta
-                + ((c1_2 + c2_6 + (h * c2_5 - c2_7 - 2.0 * c2_8) * c_phi) * s_psi
-                    + c2_12 * c_psi) * c_delta) * c_theta,
+            * (z_dd * s_delta + c2_5 * s_delta_m_psi
+                + (psi_d * (c2_6 - 2.0 * c2_0 + phi_d * (2.0 * c2_1 - 2.0 * c2_2))
+                    - c2_7) * c_delta_m_psi) * c_theta,
     )
 }
 /// M and c together, as [`mass_matrix`] and [`bias`] compute them, with the sines, cosines and products they share computed once.
@@ -407,6 +402,8 @@ pub fn kinetic_energy(
     let (s_phi, c_phi) = phi.sin_cos();
     let (s_psi, c_psi) = psi.sin_cos();
     let (s_theta, c_theta) = theta.sin_cos();
+    let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
+    let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
     let t_0 = h * c_phi;
     let t_1 = y * s_phi;
     let t_2 = t_0 + t_1;
@@ -415,30 +412,27 @@ pub fn kinetic_energy(
     let t_5 = h * s_phi;
     let t_6 = y * c_phi;
     let t_7 = t_4 - t_3 + phi_d * (t_6 - t_5);
-    let t_8 = z_d - psi_d * t_2 * s_psi + t_7 * c_psi;
-    let t_9 = psi_d * t_2 * c_psi;
-    let t_10 = phi_d * (t_5 - t_6);
-    let t_11 = z_d * s_phi * c_psi;
-    let t_12 = y_d * (0.5 * y_d + t_11);
-    let t_13 = phi_d
-        * (h * (0.5 * h * phi_d - y_d - t_11)
+    let t_8 = z_d * s_phi * c_psi;
+    let t_9 = y_d * (0.5 * y_d + t_8);
+    let t_10 = phi_d
+        * (h * (0.5 * h * phi_d - y_d - t_8)
             + y * (0.5 * y * phi_d + z_d * c_phi * c_psi));
-    let t_14 = psi_d
-        * (h * (0.5 * h * psi_d * c_phi - z_d * s_psi) * c_phi
-            + x * (0.5 * t_3 - t_4 + t_10 - z_d * c_psi)
-            + y
-                * (psi_d * (h * s_phi * c_phi + y * (0.5 - 0.5 * c_phi.powi(2)))
-                    - z_d * s_phi * s_psi));
-    let t_15 = z_d.powi(2);
+    let t_11 = z_d * s_psi;
+    let t_12 = psi_d
+        * (h * (psi_d * (0.5 * t_0 + t_1) - t_11) * c_phi
+            + x * (0.5 * t_3 - t_4 + phi_d * (t_5 - t_6) - z_d * c_psi)
+            + y * (0.5 * y * psi_d * s_phi - t_11) * s_phi);
+    let t_13 = z_d.powi(2);
     m_p
         * (l
             * (delta_d
-                * (0.5 * l * delta_d * c_theta + t_8 * s_delta
-                    + ((t_3 - t_4 + t_10) * s_psi - t_9) * c_delta) * c_theta
+                * (0.5 * l * delta_d * c_theta - psi_d * t_2 * c_delta_m_psi
+                    + z_d * s_delta + t_7 * s_delta_m_psi) * c_theta
                 + theta_d
                     * (0.5 * l * theta_d + (y_d * c_phi + phi_d * (-t_0 - t_1)) * c_theta
-                        + (t_8 * c_delta + (t_9 + t_7 * s_psi) * s_delta) * s_theta))
-            + t_12 + t_13 + t_14 + 0.5 * t_15) + m_t * (t_12 + t_13 + t_14 + 0.5 * t_15)
+                        + (psi_d * t_2 * s_delta_m_psi + z_d * c_delta
+                            + t_7 * c_delta_m_psi) * s_theta)) + t_9 + t_10 + t_12
+            + 0.5 * t_13) + m_t * (t_9 + t_10 + t_12 + 0.5 * t_13)
 }
 /// The potential energy U of eq. (11), in J, zero at the mean free surface.
 ///
