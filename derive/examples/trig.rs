@@ -7,11 +7,6 @@
 //! the `eom` benchmark); the contenders run interleaved in a rotating order, each run
 //! calibrated to about `--run-ms`; the figure is the median over `--runs` runs.
 
-// Only the functions are timed; the token form is for emission.
-#[allow(dead_code)]
-#[path = "../src/kernel.rs"]
-mod kernel;
-
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -84,11 +79,11 @@ fn main() {
         (
             "kernel: sin_cos x 4",
             contender(&xs, |x| {
-                let r = x.map(kernel::sin_cos);
+                let r = x.map(derive::sin_cos);
                 (r.map(|p| p.0), r.map(|p| p.1))
             }),
         ),
-        ("kernel: sin_cos_n::<4>", contender(&xs, kernel::sin_cos_n)),
+        ("kernel: sin_cos_n::<4>", contender(&xs, derive::sin_cos_n)),
     ];
     let passes: Vec<usize> = contenders
         .iter_mut()

@@ -170,7 +170,13 @@ fn function(
     outputs: &[Output],
     ret: Ret,
 ) -> Function {
-    let body = lower(outputs, Lowering::default());
+    let body = lower(
+        outputs,
+        Lowering {
+            trig_kernel: Some("crate::trig"),
+            ..Lowering::default()
+        },
+    );
     let sig = signature(ctx, args, &body);
     let unpack = unpack(ctx, &body);
     let lets = &body.lets;
@@ -647,6 +653,23 @@ fn nalgebra_imports(n: usize) -> TokenStream {
     }
 }
 
+/// The sine-and-cosine kernel as the generated crate's private `trig.rs`: the items of
+/// [`crate::sin_cos_tokens`], compiled and tested in this crate, written out unchanged.
+pub fn emit_trig() -> String {
+    let items = crate::sin_cos_tokens();
+    let tokens = quote! {
+        //! Sines and cosines for the generated equations: a Cody-Waite reduction and minimax
+        //! polynomials, within 1 ulp of `f64::sin_cos` (which it falls back to for |x| >= 1e5,
+        //! NaN and infinities), written so that [`sin_cos_n`] evaluates all angles of a
+        //! function in vector lanes. The same items are tested in the generator's crate.
+        #![allow(dead_code)] // `sin_cos` (one angle) is part of the kernel but may be unused.
+        #items
+    };
+    let mut source = String::from(HEADER);
+    source.push_str(&format_file(tokens).expect("kernel is valid Rust"));
+    source
+}
+
 /// The crate root `lib.rs` (module list) and `common.rs` (`ShipMotion`, `EomError`, input
 /// checks and the solve), in that order.
 pub fn emit_root(doc: &str, modules: &[&System]) -> (String, String) {
@@ -697,6 +720,8 @@ pub fn emit_root(doc: &str, modules: &[&System]) -> (String, String) {
         #(#mods)*
         #[rustfmt::skip]
         mod common;
+        #[rustfmt::skip]
+        mod trig;
 
         pub use common::{EomError, ShipMotion};
         pub(crate) use common::{check_finite, solve_mass_matrix};

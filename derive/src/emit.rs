@@ -123,6 +123,10 @@ pub struct Lowering {
     pub compact: bool,
     /// Factor each output with the greedy Horner scheme before CSE.
     pub factor: bool,
+    /// The module path of the emitted [`crate::sin_cos_n`] kernel (`crate::trig`): with it, the
+    /// sines and cosines of all angles come from one vectorizable call; without it, from
+    /// `f64::sin_cos` per angle.
+    pub trig_kernel: Option<&'static str>,
 }
 
 impl Default for Lowering {
@@ -130,6 +134,7 @@ impl Default for Lowering {
         Lowering {
             compact: true,
             factor: true,
+            trig_kernel: None,
         }
     }
 }
@@ -164,7 +169,7 @@ fn angle_name(arg: Expr) -> Option<String> {
 /// only that output's subexpressions.
 pub fn lower(outputs: &[Output], opts: Lowering) -> Body {
     if !opts.compact {
-        return lower_forms(outputs, false, opts.factor);
+        return lower_forms(outputs, false, opts);
     }
     // The compact forms read better, but among many angles their combinations can cost more
     // than the sharing they prevent: keep whichever evaluates with fewer operations (ties go
@@ -180,7 +185,7 @@ pub fn lower(outputs: &[Output], opts: Lowering) -> Body {
     };
     let short = cse_ops(&form(true));
     let plain = cse_ops(&form(false));
-    lower_forms(outputs, short <= plain, opts.factor)
+    lower_forms(outputs, short <= plain, opts)
 }
 
 /// Arithmetic operations of the outputs with every distinct node evaluated once: what
@@ -212,7 +217,8 @@ fn is_trig_of_symbol(e: Expr) -> bool {
     matches!(&*e.node(), Node::Sin(a) | Node::Cos(a) if a.as_symbol().is_some())
 }
 
-fn lower_forms(outputs: &[Output], use_compact: bool, factor: bool) -> Body {
+fn lower_forms(outputs: &[Output], use_compact: bool, opts: Lowering) -> Body {
+    let factor = opts.factor;
     let exprs: Vec<Expr> = outputs
         .iter()
         .map(|o| {
@@ -274,24 +280,76 @@ fn lower_forms(outputs: &[Output], use_compact: bool, factor: bool) -> Body {
         }
     }
     symbols.sort_by(|a, b| a.structural_cmp(*b));
-    for (id, (arg, s, c)) in &angles {
-        let a = format_ident!("{}", id);
-        let (sn, cn) = (format_ident!("s_{}", id), format_ident!("c_{}", id));
-        let _ = arg;
-        match (s, c) {
-            (true, true) => {
-                lets.push(quote! { let (#sn, #cn) = #a.sin_cos(); });
+    match opts.trig_kernel {
+        Some(path) if angles.len() >= 2 => {
+            // One call for every angle: `let ([s_a, s_b], [c_a, c_b]) = path::sin_cos_n([a, b]);`
+            let path: syn::Path = syn::parse_str(path).expect("kernel path is a Rust path");
+            let pick = |used: bool, name: String| {
+                if used {
+                    let id = format_ident!("{}", name);
+                    quote! { #id }
+                } else {
+                    quote! { _ }
+                }
+            };
+            let args: Vec<TokenStream> = angles
+                .keys()
+                .map(|id| {
+                    let a = format_ident!("{}", id);
+                    quote! { #a }
+                })
+                .collect();
+            let sins: Vec<TokenStream> = angles
+                .iter()
+                .map(|(id, (_, s, _))| pick(*s, format!("s_{id}")))
+                .collect();
+            let coss: Vec<TokenStream> = angles
+                .iter()
+                .map(|(id, (_, _, c))| pick(*c, format!("c_{id}")))
+                .collect();
+            lets.push(
+                quote! { let ([#(#sins),*], [#(#coss),*]) = #path::sin_cos_n([#(#args),*]); },
+            );
+            ops.trig += 2 * angles.len();
+        }
+        Some(path) => {
+            // One angle: the same kernel, so every function rounds its sines alike.
+            let path: syn::Path = syn::parse_str(path).expect("kernel path is a Rust path");
+            for (id, (_, s, c)) in &angles {
+                let a = format_ident!("{}", id);
+                let side = |used: bool, name: String| {
+                    if used {
+                        let id = format_ident!("{}", name);
+                        quote! { #id }
+                    } else {
+                        quote! { _ }
+                    }
+                };
+                let (sn, cn) = (side(*s, format!("s_{id}")), side(*c, format!("c_{id}")));
+                lets.push(quote! { let (#sn, #cn) = #path::sin_cos(#a); });
                 ops.trig += 2;
             }
-            (true, false) => {
-                lets.push(quote! { let #sn = #a.sin(); });
-                ops.trig += 1;
+        }
+        None => {
+            for (id, (_, s, c)) in &angles {
+                let a = format_ident!("{}", id);
+                let (sn, cn) = (format_ident!("s_{}", id), format_ident!("c_{}", id));
+                match (s, c) {
+                    (true, true) => {
+                        lets.push(quote! { let (#sn, #cn) = #a.sin_cos(); });
+                        ops.trig += 2;
+                    }
+                    (true, false) => {
+                        lets.push(quote! { let #sn = #a.sin(); });
+                        ops.trig += 1;
+                    }
+                    (false, true) => {
+                        lets.push(quote! { let #cn = #a.cos(); });
+                        ops.trig += 1;
+                    }
+                    (false, false) => {}
+                }
             }
-            (false, true) => {
-                lets.push(quote! { let #cn = #a.cos(); });
-                ops.trig += 1;
-            }
-            (false, false) => {}
         }
     }
     for (node, name, expansion) in &combos {

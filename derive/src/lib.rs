@@ -21,15 +21,17 @@ mod compact;
 mod emit;
 mod factor;
 mod hash;
+mod kernel;
 mod lagrange;
 mod system;
 
 pub use codegen::{
-    FunctionStats, HEADER, Module, emit_mass_matrix_and_bias, emit_root, emit_system,
+    FunctionStats, HEADER, Module, emit_mass_matrix_and_bias, emit_root, emit_system, emit_trig,
 };
 pub use compact::compact;
 pub use emit::{Body, Lowering, OpCount, Output, format_file, lower, tree_ops};
 pub use factor::horner;
+pub use kernel::{sin_cos, sin_cos_n, sin_cos_tokens};
 pub use lagrange::{
     BiasParts, DynamicSymbol, EquationsOfMotion, LagrangesMethod, energy_function, half,
 };

@@ -98,8 +98,8 @@ fn scale_of(e: Expr, x: &[f64; 4]) -> f64 {
 
 // ---- an interpreter of the emitted Rust, so CSE and printing are checked as code ----------
 
-fn run_emitted(outputs: &[Output], env: &HashMap<String, f64>) -> Vec<f64> {
-    let body = lower(outputs, Lowering::default());
+fn run_emitted(outputs: &[Output], env: &HashMap<String, f64>, opts: Lowering) -> Vec<f64> {
+    let body = lower(outputs, opts);
     let lets = &body.lets;
     let results = &body.results;
     let block: syn::Block =
@@ -115,22 +115,46 @@ fn run_emitted(outputs: &[Output], env: &HashMap<String, f64>) -> Vec<f64> {
                         let v = interp(init, &env);
                         env.insert(p.ident.to_string(), v);
                     }
-                    syn::Pat::Tuple(t) => {
-                        // let (s_x, c_x) = x.sin_cos();
-                        let syn::Expr::MethodCall(m) = &**init else {
-                            panic!("tuple from sin_cos")
+                    syn::Pat::Tuple(t) if matches!(&**init, syn::Expr::Call(c) if matches!(&c.args[0], syn::Expr::Array(_))) =>
+                    {
+                        // let ([s_a, s_b], [c_a, c_b]) = crate::trig::sin_cos_n([a, b]);
+                        let syn::Expr::Call(call) = &**init else {
+                            unreachable!()
                         };
-                        let x = interp(&m.receiver, &env);
-                        let names: Vec<String> = t
-                            .elems
-                            .iter()
-                            .map(|p| match p {
-                                syn::Pat::Ident(i) => i.ident.to_string(),
-                                _ => panic!("ident pattern"),
-                            })
-                            .collect();
-                        env.insert(names[0].clone(), x.sin());
-                        env.insert(names[1].clone(), x.cos());
+                        let syn::Expr::Array(args) = &call.args[0] else {
+                            panic!("array argument")
+                        };
+                        let x: Vec<f64> = args.elems.iter().map(|a| interp(a, &env)).collect();
+                        for (k, side) in t.elems.iter().enumerate() {
+                            let syn::Pat::Slice(names) = side else {
+                                panic!("slice pattern")
+                            };
+                            for (p, &v) in names.elems.iter().zip(&x) {
+                                if let syn::Pat::Ident(i) = p {
+                                    env.insert(
+                                        i.ident.to_string(),
+                                        if k == 0 { v.sin() } else { v.cos() },
+                                    );
+                                }
+                            }
+                        }
+                    }
+                    syn::Pat::Tuple(t) => {
+                        // let (s_x, c_x) = x.sin_cos(); or = crate::trig::sin_cos(x), `_` for
+                        // a side that is not used.
+                        let x = match &**init {
+                            syn::Expr::MethodCall(m) => interp(&m.receiver, &env),
+                            syn::Expr::Call(c) => interp(&c.args[0], &env),
+                            _ => panic!("tuple from sin_cos"),
+                        };
+                        for (k, p) in t.elems.iter().enumerate() {
+                            if let syn::Pat::Ident(i) = p {
+                                env.insert(
+                                    i.ident.to_string(),
+                                    if k == 0 { x.sin() } else { x.cos() },
+                                );
+                            }
+                        }
                     }
                     _ => panic!("unexpected pattern"),
                 }
@@ -303,11 +327,14 @@ proptest! {
             NAMES.iter().zip(x.iter()).map(|(n, v)| (n.to_string(), *v)).collect();
         let (counted, reported) = count_ops(&outputs);
         prop_assert_eq!(counted, reported, "reported operation count differs from the code");
-        let got = run_emitted(&outputs, &env);
-        for (o, g) in outputs.iter().zip(&got) {
-            let want = value_at(o.expr, &x);
-            let scale = scale_of(o.expr, &x);
-            prop_assert!(close(want, *g, scale), "{}: emitted {g}, expected {want} for {}", o.label, o.expr);
+        let kernel = Lowering { trig_kernel: Some("crate::trig"), ..Lowering::default() };
+        for opts in [Lowering::default(), kernel] {
+            let got = run_emitted(&outputs, &env, opts);
+            for (o, g) in outputs.iter().zip(&got) {
+                let want = value_at(o.expr, &x);
+                let scale = scale_of(o.expr, &x);
+                prop_assert!(close(want, *g, scale), "{}: emitted {g}, expected {want} for {}", o.label, o.expr);
+            }
         }
     }
 }

@@ -2,10 +2,7 @@
 //!
 //! Run with `--nocapture` to see the largest error of each range.
 
-#[path = "../src/kernel.rs"]
-mod kernel;
-
-use kernel::{sin_cos, sin_cos_n, sin_cos_tokens};
+use derive::{sin_cos, sin_cos_n, sin_cos_tokens};
 use proptest::prelude::*;
 use std::f64::consts::{FRAC_PI_2, PI};
 

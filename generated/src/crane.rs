@@ -64,10 +64,12 @@ pub fn mass_matrix(p: &Params, q: &Vector3<f64>, s: &ShipMotion) -> Matrix3<f64>
     let theta = q[1];
     let phi = s.phi;
     let psi = s.psi;
-    let (s_delta, c_delta) = delta.sin_cos();
-    let (s_phi, c_phi) = phi.sin_cos();
-    let (s_psi, c_psi) = psi.sin_cos();
-    let (s_theta, c_theta) = theta.sin_cos();
+    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = crate::trig::sin_cos_n([
+        delta,
+        phi,
+        psi,
+        theta,
+    ]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
     let m12_0 = l * m_p * (s_theta * s_phi * c_delta_m_psi + c_theta * c_phi);
@@ -116,10 +118,12 @@ pub fn bias(
     let psi_d = s.psi_d;
     let psi_dd = s.psi_dd;
     let z_dd = s.z_dd;
-    let (s_delta, c_delta) = delta.sin_cos();
-    let (s_phi, c_phi) = phi.sin_cos();
-    let (s_psi, c_psi) = psi.sin_cos();
-    let (s_theta, c_theta) = theta.sin_cos();
+    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = crate::trig::sin_cos_n([
+        delta,
+        phi,
+        psi,
+        theta,
+    ]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
     let c1_0 = h * phi_dd;
@@ -182,10 +186,12 @@ pub fn coriolis(
     let theta_d = q_d[1];
     let phi = s.phi;
     let psi = s.psi;
-    let (s_delta, c_delta) = delta.sin_cos();
-    let (s_phi, c_phi) = phi.sin_cos();
-    let (s_psi, c_psi) = psi.sin_cos();
-    let (s_theta, c_theta) = theta.sin_cos();
+    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = crate::trig::sin_cos_n([
+        delta,
+        phi,
+        psi,
+        theta,
+    ]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
     Vector3::new(
@@ -214,10 +220,12 @@ pub fn gravity(p: &Params, q: &Vector3<f64>, s: &ShipMotion) -> Vector3<f64> {
     let theta = q[1];
     let phi = s.phi;
     let psi = s.psi;
-    let (s_delta, c_delta) = delta.sin_cos();
-    let s_phi = phi.sin();
-    let c_psi = psi.cos();
-    let (s_theta, c_theta) = theta.sin_cos();
+    let ([s_delta, s_phi, _, s_theta], [c_delta, _, c_psi, c_theta]) = crate::trig::sin_cos_n([
+        delta,
+        phi,
+        psi,
+        theta,
+    ]);
     Vector3::new(
         g * (m_p + m_t) * s_phi * c_psi,
         g * l * m_p * s_theta * c_delta,
@@ -253,10 +261,12 @@ pub fn ship_excitation(
     let psi_d = s.psi_d;
     let psi_dd = s.psi_dd;
     let z_dd = s.z_dd;
-    let (s_delta, c_delta) = delta.sin_cos();
-    let (s_phi, c_phi) = phi.sin_cos();
-    let (s_psi, c_psi) = psi.sin_cos();
-    let (s_theta, c_theta) = theta.sin_cos();
+    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = crate::trig::sin_cos_n([
+        delta,
+        phi,
+        psi,
+        theta,
+    ]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
     let c1_0 = m_p + m_t;
@@ -311,10 +321,12 @@ pub fn mass_matrix_and_bias(
     let psi_d = s.psi_d;
     let psi_dd = s.psi_dd;
     let z_dd = s.z_dd;
-    let (s_delta, c_delta) = delta.sin_cos();
-    let (s_phi, c_phi) = phi.sin_cos();
-    let (s_psi, c_psi) = psi.sin_cos();
-    let (s_theta, c_theta) = theta.sin_cos();
+    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = crate::trig::sin_cos_n([
+        delta,
+        phi,
+        psi,
+        theta,
+    ]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
     let m12_0 = l * m_p * (s_theta * s_phi * c_delta_m_psi + c_theta * c_phi);
@@ -398,10 +410,12 @@ pub fn kinetic_energy(
     let psi = s.psi;
     let psi_d = s.psi_d;
     let z_d = s.z_d;
-    let (s_delta, c_delta) = delta.sin_cos();
-    let (s_phi, c_phi) = phi.sin_cos();
-    let (s_psi, c_psi) = psi.sin_cos();
-    let (s_theta, c_theta) = theta.sin_cos();
+    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = crate::trig::sin_cos_n([
+        delta,
+        phi,
+        psi,
+        theta,
+    ]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
     let t_0 = h * c_phi;
@@ -452,10 +466,12 @@ pub fn potential_energy(p: &Params, q: &Vector3<f64>, s: &ShipMotion) -> f64 {
     let phi = s.phi;
     let psi = s.psi;
     let z = s.z;
-    let c_delta = delta.cos();
-    let (s_phi, c_phi) = phi.sin_cos();
-    let (s_psi, c_psi) = psi.sin_cos();
-    let c_theta = theta.cos();
+    let ([_, s_phi, s_psi, _], [c_delta, c_phi, c_psi, c_theta]) = crate::trig::sin_cos_n([
+        delta,
+        phi,
+        psi,
+        theta,
+    ]);
     let u_0 = x * s_psi;
     let u_1 = (h * c_phi + y * s_phi) * c_psi;
     g * (m_p * (z - l * c_delta * c_theta - u_0 + u_1) + m_t * (z - u_0 + u_1))

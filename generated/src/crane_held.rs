@@ -51,7 +51,7 @@ pub fn mass_matrix(p: &Params, q: &Vector2<f64>, _s: &ShipMotion) -> Matrix2<f64
     let l = p.l;
     let m_p = p.m_p;
     let theta = q[0];
-    let c_theta = theta.cos();
+    let (_, c_theta) = crate::trig::sin_cos(theta);
     Matrix2::new(l.powi(2) * m_p, 0.0, 0.0, l.powi(2) * m_p * c_theta.powi(2))
 }
 /// The bias c(q, q', s, s', s'') of `M q'' + c = f`: everything but the acceleration terms (N for lengths, N m for angles). `bias = coriolis + gravity + ship_excitation`.
@@ -83,10 +83,12 @@ pub fn bias(
     let psi_d = s.psi_d;
     let psi_dd = s.psi_dd;
     let z_dd = s.z_dd;
-    let (s_delta, c_delta) = delta.sin_cos();
-    let (s_phi, c_phi) = phi.sin_cos();
-    let (s_psi, c_psi) = psi.sin_cos();
-    let (s_theta, c_theta) = theta.sin_cos();
+    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = crate::trig::sin_cos_n([
+        delta,
+        phi,
+        psi,
+        theta,
+    ]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
     let c1_0 = phi_dd * c_phi;
@@ -131,7 +133,7 @@ pub fn coriolis(
     let delta_d = q_d[1];
     let theta = q[0];
     let theta_d = q_d[0];
-    let (s_theta, c_theta) = theta.sin_cos();
+    let (s_theta, c_theta) = crate::trig::sin_cos(theta);
     Vector2::new(
         l.powi(2) * m_p * delta_d.powi(2) * s_theta * c_theta,
         -2.0 * l.powi(2) * m_p * delta_d * theta_d * s_theta * c_theta,
@@ -149,8 +151,10 @@ pub fn gravity(p: &Params, q: &Vector2<f64>, _s: &ShipMotion) -> Vector2<f64> {
     let m_p = p.m_p;
     let delta = q[1];
     let theta = q[0];
-    let (s_delta, c_delta) = delta.sin_cos();
-    let (s_theta, c_theta) = theta.sin_cos();
+    let ([s_delta, s_theta], [c_delta, c_theta]) = crate::trig::sin_cos_n([
+        delta,
+        theta,
+    ]);
     Vector2::new(g * l * m_p * s_theta * c_delta, g * l * m_p * s_delta * c_theta)
 }
 /// The part of c driven by the ship's motion: every term with a rate or acceleration of heave, roll or pitch. It vanishes when the ship is still.
@@ -179,10 +183,12 @@ pub fn ship_excitation(
     let psi_d = s.psi_d;
     let psi_dd = s.psi_dd;
     let z_dd = s.z_dd;
-    let (s_delta, c_delta) = delta.sin_cos();
-    let (s_phi, c_phi) = phi.sin_cos();
-    let (s_psi, c_psi) = psi.sin_cos();
-    let (s_theta, c_theta) = theta.sin_cos();
+    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = crate::trig::sin_cos_n([
+        delta,
+        phi,
+        psi,
+        theta,
+    ]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
     let c1_0 = phi_dd * c_phi;
@@ -232,10 +238,12 @@ pub fn mass_matrix_and_bias(
     let psi_d = s.psi_d;
     let psi_dd = s.psi_dd;
     let z_dd = s.z_dd;
-    let (s_delta, c_delta) = delta.sin_cos();
-    let (s_phi, c_phi) = phi.sin_cos();
-    let (s_psi, c_psi) = psi.sin_cos();
-    let (s_theta, c_theta) = theta.sin_cos();
+    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = crate::trig::sin_cos_n([
+        delta,
+        phi,
+        psi,
+        theta,
+    ]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
     let c1_0 = phi_dd * c_phi;
@@ -293,10 +301,12 @@ pub fn kinetic_energy(
     let psi = s.psi;
     let psi_d = s.psi_d;
     let z_d = s.z_d;
-    let (s_delta, c_delta) = delta.sin_cos();
-    let (s_phi, c_phi) = phi.sin_cos();
-    let (s_psi, c_psi) = psi.sin_cos();
-    let (s_theta, c_theta) = theta.sin_cos();
+    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = crate::trig::sin_cos_n([
+        delta,
+        phi,
+        psi,
+        theta,
+    ]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
     let t_0 = y * c_phi - h * s_phi;
@@ -343,10 +353,12 @@ pub fn potential_energy(p: &Params, q: &Vector2<f64>, s: &ShipMotion) -> f64 {
     let phi = s.phi;
     let psi = s.psi;
     let z = s.z;
-    let c_delta = delta.cos();
-    let (s_phi, c_phi) = phi.sin_cos();
-    let (s_psi, c_psi) = psi.sin_cos();
-    let c_theta = theta.cos();
+    let ([_, s_phi, s_psi, _], [c_delta, c_phi, c_psi, c_theta]) = crate::trig::sin_cos_n([
+        delta,
+        phi,
+        psi,
+        theta,
+    ]);
     let u_0 = x * s_psi;
     let u_1 = (h * c_phi + y * s_phi) * c_psi;
     g * (m_p * (z - l * c_delta * c_theta - u_0 + u_1) + m_t * (z - u_0 + u_1))

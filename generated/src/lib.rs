@@ -11,5 +11,7 @@ pub mod crane;
 pub mod crane_held;
 #[rustfmt::skip]
 mod common;
+#[rustfmt::skip]
+mod trig;
 pub use common::{EomError, ShipMotion};
 pub(crate) use common::{check_finite, solve_mass_matrix};

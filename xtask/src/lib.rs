@@ -49,6 +49,10 @@ pub fn generate(systems: &[System]) -> Generation {
         path: PathBuf::from("generated/src/common.rs"),
         contents: common,
     });
+    files.push(GeneratedFile {
+        path: PathBuf::from("generated/src/trig.rs"),
+        contents: derive::emit_trig(),
+    });
     for sys in systems {
         let eom = sys.equations_of_motion();
         let module = derive::emit_system(sys, &eom);
@@ -94,6 +98,10 @@ pub fn generate_chain_crate(k: usize) -> Vec<GeneratedFile> {
         GeneratedFile {
             path: PathBuf::from("src/common.rs"),
             contents: common,
+        },
+        GeneratedFile {
+            path: PathBuf::from("src/trig.rs"),
+            contents: derive::emit_trig(),
         },
         GeneratedFile {
             path: PathBuf::from(format!("src/{}.rs", module.name)),
