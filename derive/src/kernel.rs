@@ -137,7 +137,10 @@ kernel! {
     /// [`sin_cos`] of N angles: `(sines, cosines)`. The lanes are computed without branches
     /// (two at a time with SSE2); lanes out of the reduced range are then redone by
     /// `f64::sin_cos`.
-    #[inline]
+    // Always inlined: called from every generated function, LLVM would otherwise keep one
+    // out-of-line copy and pass the lanes through memory (measured 55 ns instead of 32 ns
+    // for M + c).
+    #[inline(always)]
     pub fn sin_cos_n<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
         let mut sin = [0.0; N];
         let mut cos = [0.0; N];

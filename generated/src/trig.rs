@@ -73,7 +73,7 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 /// [`sin_cos`] of N angles: `(sines, cosines)`. The lanes are computed without branches
 /// (two at a time with SSE2); lanes out of the reduced range are then redone by
 /// `f64::sin_cos`.
-#[inline]
+#[inline(always)]
 pub fn sin_cos_n<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
     let mut sin = [0.0; N];
     let mut cos = [0.0; N];
