@@ -236,7 +236,14 @@ fn lower_forms(outputs: &[Output], use_compact: bool, opts: Lowering) -> Body {
     for &e in &exprs {
         before.plus(tree_ops(e));
     }
-    let mut names: HashMap<Expr, String> = HashMap::new();
+    let mut names = Scope {
+        names: HashMap::new(),
+        muls: HashMap::new(),
+        temps: Vec::new(),
+        emitted: Default::default(),
+        pending: Default::default(),
+        temp_ops: Default::default(),
+    };
     let mut lets = Vec::new();
     let mut ops = OpCount::default();
     let mut symbols = Vec::new();
@@ -270,10 +277,10 @@ fn lower_forms(outputs: &[Output], use_compact: bool, opts: Lowering) -> Body {
                 let entry = angles.entry(id.clone()).or_insert((*a, false, false));
                 if matches!(&*e.node(), Node::Sin(_)) {
                     entry.1 = true;
-                    names.insert(e, format!("s_{id}"));
+                    names.names.insert(e, format!("s_{id}"));
                 } else {
                     entry.2 = true;
-                    names.insert(e, format!("c_{id}"));
+                    names.names.insert(e, format!("c_{id}"));
                 }
             }
             _ => {}
@@ -352,12 +359,59 @@ fn lower_forms(outputs: &[Output], use_compact: bool, opts: Lowering) -> Body {
             }
         }
     }
-    for (node, name, expansion) in &combos {
+    // Every node that will carry a name: sines and cosines, their combinations, and the
+    // compound nodes used twice or more. Products among the rest regroup their factors into
+    // pairs shared across products.
+    for (node, name, _) in &combos {
+        names.names.insert(*node, name.clone());
+    }
+    {
+        let bound = |n: Expr| {
+            names.names.contains_key(&n)
+                || (is_compound(n) && refs.get(&n).copied().unwrap_or(0) >= 2)
+        };
+        let mut muls: Vec<Expr> = Vec::new();
+        let mut seen = std::collections::HashSet::new();
+        let mut stack: Vec<Expr> = exprs.clone();
+        stack.extend(combos.iter().map(|c| c.2));
+        while let Some(e) = stack.pop() {
+            if !seen.insert(e) {
+                continue;
+            }
+            if is_trig_of_symbol(e) || combos.iter().any(|c| c.0 == e) {
+                continue;
+            }
+            if matches!(&*e.node(), Node::Mul(_)) {
+                muls.push(e);
+            }
+            stack.extend(e.children());
+        }
+        muls.sort_by(|a, b| a.structural_cmp(*b));
+        let label = |it: Item, temps: &[Pair]| -> String {
+            match it {
+                Item::Temp(t) => temps[t].2.clone(),
+                Item::Factor(b, x) => {
+                    let base = match (b.as_symbol(), names.names.get(&b)) {
+                        (Some(s), _) => s.ident(),
+                        (None, Some(n)) => n.clone(),
+                        (None, None) if bound(b) => "t".to_string(),
+                        (None, None) => "x".to_string(),
+                    };
+                    if x == 1 { base } else { format!("{base}{x}") }
+                }
+            }
+        };
+        let (plan, temps) = pair_products(&muls, &label);
+        names.muls = plan;
+        names.emitted = std::cell::RefCell::new(vec![false; temps.len()]);
+        names.temps = temps;
+    }
+    for (_, name, expansion) in &combos {
         let (tokens, _) = tokens_of(*expansion, &names, true);
         let ident = format_ident!("{}", name);
+        lets.extend(names.take_pending());
         lets.push(quote! { let #ident = #tokens; });
         ops.plus(unshared_ops(*expansion, &names));
-        names.insert(*node, name.clone());
     }
     // Name shared compound nodes in the order the outputs first need them (post-order).
     let mut counters: HashMap<String, usize> = HashMap::new();
@@ -374,23 +428,26 @@ fn lower_forms(outputs: &[Output], use_compact: bool, opts: Lowering) -> Body {
             *k += 1;
             let (tokens, _) = tokens_of(n, &names, true);
             let ident = format_ident!("{}", name);
+            lets.extend(names.take_pending());
             lets.push(quote! { let #ident = #tokens; });
             // The node's own operations and those of its children evaluated inline.
-            let mut own = own_ops(n);
+            let mut own = planned_ops(n, &names);
             for ch in n.children() {
                 if !names.contains_key(&ch) {
                     own.plus(unshared_ops(ch, &names));
                 }
             }
             ops.plus(own);
-            names.insert(n, name);
+            names.names.insert(n, name);
         }
         let (tokens, _) = tokens_of(e, &names, false);
+        lets.extend(names.take_pending());
         results.push(tokens);
         if !names.contains_key(&e) {
             ops.plus(unshared_ops(e, &names));
         }
     }
+    ops.plus(names.temp_ops.get());
     Body {
         lets,
         results,
@@ -437,15 +494,207 @@ fn post_order(e: Expr, seen: &mut std::collections::HashSet<Expr>, out: &mut Vec
     out.push(e);
 }
 
-/// Operations of an output expression that are not inside a named binding.
-fn unshared_ops(e: Expr, names: &HashMap<Expr, String>) -> OpCount {
+/// The operations of a node itself as emitted: a product with regrouped factors costs one
+/// multiplication per item after the first (the pairs' own cost is counted once, when they
+/// are written).
+fn planned_ops(e: Expr, scope: &Scope) -> OpCount {
+    let Some(items) = scope.muls.get(&e) else {
+        return own_ops(e);
+    };
     let mut c = own_ops(e);
+    let den: i32 = e.factors().iter().filter(|f| f.1 < 0).map(|f| -f.1).sum();
+    c.mul = (items.len() - 1) + items.iter().map(|&it| item_powers(it)).sum::<usize>();
+    c.mul += (den.max(1) - 1) as usize;
+    c
+}
+
+/// Operations of an output expression that are not inside a named binding.
+fn unshared_ops(e: Expr, names: &Scope) -> OpCount {
+    let mut c = planned_ops(e, names);
     for ch in e.children() {
         if !names.contains_key(&ch) {
             c.plus(unshared_ops(ch, names));
         }
     }
     c
+}
+
+/// A factor of a product after pairing: a base with its exponent, or a shared pair.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
+enum Item {
+    Factor(Expr, i32),
+    Temp(usize),
+}
+
+impl Item {
+    /// A total order on items that depends only on content: factors by the structural order
+    /// of their base, then exponent; pairs by the order they were made.
+    fn order(self, other: Item) -> std::cmp::Ordering {
+        match (self, other) {
+            (Item::Factor(a, x), Item::Factor(b, y)) => a.structural_cmp(b).then(x.cmp(&y)),
+            (Item::Factor(..), Item::Temp(_)) => std::cmp::Ordering::Less,
+            (Item::Temp(_), Item::Factor(..)) => std::cmp::Ordering::Greater,
+            (Item::Temp(a), Item::Temp(b)) => a.cmp(&b),
+        }
+    }
+}
+
+/// What the emitter knows while writing tokens: the names of bound nodes and the products
+/// whose factors were regrouped into shared pairs (`let l_m_p = l * m_p;`).
+struct Scope {
+    names: HashMap<Expr, String>,
+    /// Product node -> its positive-exponent factors regrouped.
+    muls: HashMap<Expr, Vec<Item>>,
+    /// Each shared pair: its two items and its name.
+    temps: Vec<Pair>,
+    /// Pairs already written, and `let`s waiting to be written before the next statement.
+    emitted: std::cell::RefCell<Vec<bool>>,
+    pending: std::cell::RefCell<Vec<TokenStream>>,
+    /// Operations of the pairs written so far.
+    temp_ops: std::cell::Cell<OpCount>,
+}
+
+impl Scope {
+    fn contains_key(&self, e: &Expr) -> bool {
+        self.names.contains_key(e)
+    }
+
+    fn get(&self, e: &Expr) -> Option<&String> {
+        self.names.get(e)
+    }
+
+    /// Tokens of a factor item (writing the pair's `let` first if needed).
+    fn item_tokens(&self, it: Item) -> TokenStream {
+        match it {
+            Item::Temp(t) => {
+                self.ensure_temp(t);
+                let id = format_ident!("{}", self.temps[t].2);
+                quote! { #id }
+            }
+            Item::Factor(b, x) => {
+                let (t, p) = tokens_of(b, self, false);
+                let t = paren(t, p, 2);
+                if x == 1 {
+                    t
+                } else {
+                    let n = Literal::i32_unsuffixed(x);
+                    quote! { #t.powi(#n) }
+                }
+            }
+        }
+    }
+
+    fn ensure_temp(&self, t: usize) {
+        if self.emitted.borrow()[t] {
+            return;
+        }
+        self.emitted.borrow_mut()[t] = true;
+        let (a, b, name) = self.temps[t].clone();
+        let (ta, tb) = (self.item_tokens(a), self.item_tokens(b));
+        let id = format_ident!("{}", name);
+        self.pending
+            .borrow_mut()
+            .push(quote! { let #id = #ta * #tb; });
+        let mut c = self.temp_ops.get();
+        c.mul += 1 + item_powers(a) + item_powers(b);
+        self.temp_ops.set(c);
+    }
+
+    fn take_pending(&self) -> Vec<TokenStream> {
+        std::mem::take(&mut *self.pending.borrow_mut())
+    }
+}
+
+/// A shared pair of factors: its two items and its name.
+type Pair = (Item, Item, String);
+/// Names an item for the name of a pair, given the pairs made so far.
+type Labeler<'a> = dyn Fn(Item, &[Pair]) -> String + 'a;
+
+/// Multiplications of an item's own power: `x.powi(3)` is two.
+fn item_powers(it: Item) -> usize {
+    match it {
+        Item::Factor(_, x) if x > 1 => (x - 1) as usize,
+        _ => 0,
+    }
+}
+
+/// Regroup the factors of the products in `muls` into pairs shared by two or more products,
+/// round by round (most shared pair first, ties in the items' order) until no pair is shared.
+fn pair_products(muls: &[Expr], label: &Labeler<'_>) -> (HashMap<Expr, Vec<Item>>, Vec<Pair>) {
+    let mut lists: Vec<(Expr, Vec<Item>)> = muls
+        .iter()
+        .map(|&m| {
+            let items: Vec<Item> = m
+                .factors()
+                .into_iter()
+                .filter(|f| f.1 > 0)
+                .map(|(b, x)| Item::Factor(b, x))
+                .collect();
+            (m, items)
+        })
+        .filter(|(_, items)| items.len() >= 2)
+        .collect();
+    let mut temps: Vec<Pair> = Vec::new();
+    let mut used_names: std::collections::HashSet<String> = std::collections::HashSet::new();
+    loop {
+        let mut counts: HashMap<(Item, Item), usize> = HashMap::new();
+        for (_, items) in &lists {
+            for i in 0..items.len() {
+                for j in i + 1..items.len() {
+                    let (a, b) = if items[i].order(items[j]).is_lt() {
+                        (items[i], items[j])
+                    } else {
+                        (items[j], items[i])
+                    };
+                    *counts.entry((a, b)).or_insert(0) += 1;
+                }
+            }
+        }
+        let mut cands: Vec<((Item, Item), usize)> =
+            counts.into_iter().filter(|&(_, n)| n >= 2).collect();
+        if cands.is_empty() {
+            break;
+        }
+        cands.sort_by(|x, y| {
+            y.1.cmp(&x.1)
+                .then_with(|| x.0.0.order(y.0.0))
+                .then_with(|| x.0.1.order(y.0.1))
+        });
+        let mut consumed: Vec<Vec<Item>> = vec![Vec::new(); lists.len()];
+        let mut made = false;
+        for ((a, b), _) in cands {
+            let hits: Vec<usize> = (0..lists.len())
+                .filter(|&k| {
+                    let items = &lists[k].1;
+                    items.contains(&a)
+                        && items.contains(&b)
+                        && !consumed[k].contains(&a)
+                        && !consumed[k].contains(&b)
+                })
+                .collect();
+            if hits.len() < 2 {
+                continue;
+            }
+            let t = temps.len();
+            let mut name = format!("{}_{}", label(a, &temps), label(b, &temps));
+            if name.len() > 28 || used_names.contains(&name) {
+                name = format!("p{t}");
+            }
+            used_names.insert(name.clone());
+            temps.push((a, b, name));
+            for k in hits {
+                let items = &mut lists[k].1;
+                items.retain(|&it| it != a && it != b);
+                items.push(Item::Temp(t));
+                consumed[k].extend([a, b, Item::Temp(t)]);
+            }
+            made = true;
+        }
+        if !made {
+            break;
+        }
+    }
+    (lists.into_iter().collect(), temps)
 }
 
 /// Precedence of emitted tokens: 0 sum, 1 product, 2 primary (ident, call, parenthesized).
@@ -484,7 +733,7 @@ fn rational_tokens(q: Rational) -> (TokenStream, Prec) {
 
 /// Tokens of `e`: a bound node is written by its name unless `expand_self` (the binding's
 /// own `let` statement); children always by name when bound.
-fn tokens_of(e: Expr, names: &HashMap<Expr, String>, expand_self: bool) -> (TokenStream, Prec) {
+fn tokens_of(e: Expr, names: &Scope, expand_self: bool) -> (TokenStream, Prec) {
     if !expand_self && let Some(n) = names.get(&e) {
         let id = format_ident!("{}", n);
         return (quote! { #id }, 2);
@@ -514,16 +763,14 @@ fn tokens_of(e: Expr, names: &HashMap<Expr, String>, expand_self: bool) -> (Toke
         Node::Mul(factors) => {
             let mut num: Vec<TokenStream> = Vec::new();
             let mut den: Vec<TokenStream> = Vec::new();
+            if let Some(items) = names.muls.get(&e) {
+                num = items.iter().map(|&it| names.item_tokens(it)).collect();
+            }
             for &(b, x) in factors.iter() {
-                let (t, p) = tokens_of(b, names, false);
-                let n = x.unsigned_abs();
-                let f = if n == 1 {
-                    paren(t, p, 2)
-                } else {
-                    let t = paren(t, p, 2);
-                    let n = Literal::i32_unsuffixed(n as i32);
-                    quote! { #t.powi(#n) }
-                };
+                if x > 0 && names.muls.contains_key(&e) {
+                    continue;
+                }
+                let f = names.item_tokens(Item::Factor(b, x.abs()));
                 if x > 0 { num.push(f) } else { den.push(f) }
             }
             let numer = if num.is_empty() {

@@ -72,18 +72,20 @@ pub fn mass_matrix(p: &Params, q: &Vector3<f64>, s: &ShipMotion) -> Matrix3<f64>
     ]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
-    let m12_0 = l * m_p * (s_theta * s_phi * c_delta_m_psi + c_theta * c_phi);
-    let m13_0 = l * m_p * s_phi * s_delta_m_psi * c_theta;
+    let l_m_p = l * m_p;
+    let m12_0 = (s_theta * s_phi * c_delta_m_psi + c_theta * c_phi) * l_m_p;
+    let m13_0 = s_phi * s_delta_m_psi * c_theta * l_m_p;
+    let l2_m_p = l.powi(2) * m_p;
     Matrix3::new(
         m_p + m_t,
         m12_0,
         m13_0,
         m12_0,
-        l.powi(2) * m_p,
+        l2_m_p,
         0.0,
         m13_0,
         0.0,
-        l.powi(2) * m_p * c_theta.powi(2),
+        c_theta.powi(2) * l2_m_p,
     )
 }
 /// The bias c(q, q', s, s', s'') of `M q'' + c = f`: everything but the acceleration terms (N for lengths, N m for angles). `bias = coriolis + gravity + ship_excitation`.
@@ -133,6 +135,8 @@ pub fn bias(
     let c1_4 = psi_d.powi(2) * c1_3;
     let c1_5 = g + z_dd;
     let c1_6 = c1_5 * c_psi;
+    let c_theta_c_delta_m_psi = c_theta * c_delta_m_psi;
+    let l_s_theta = l * s_theta;
     let c2_0 = phi_d.powi(2);
     let c2_1 = psi_d.powi(2);
     let c2_2 = (h * (-c2_0 - c2_1) + y * phi_dd + 2.0 * y_d * phi_d) * c_phi - c1_2
@@ -142,27 +146,25 @@ pub fn bias(
     let c2_5 = h * s_phi;
     let c2_6 = y * c_phi;
     let c2_7 = psi_dd * c1_3;
+    let l_m_p = l * m_p;
     Vector3::new(
         (m_p
             * (l
                 * (delta_d
-                    * (delta_d * c_theta * c_delta_m_psi
+                    * (delta_d * c_theta_c_delta_m_psi
                         - 2.0 * theta_d * s_theta * s_delta_m_psi)
-                    + theta_d.powi(2) * c_theta * c_delta_m_psi) - c1_2 - c1_4 + c1_6)
+                    + theta_d.powi(2) * c_theta_c_delta_m_psi) - c1_2 - c1_4 + c1_6)
             + m_t * (c1_6 - c1_2 - c1_4)) * s_phi
-            - m_p * (c1_0 + l * theta_d.powi(2) * s_theta * c_phi + c1_1)
+            - m_p * (c1_0 + theta_d.powi(2) * c_phi * l_s_theta + c1_1)
             - m_t * (c1_0 + c1_1),
-        l * m_p
-            * ((l * delta_d.powi(2) * c_theta + c1_5 * c_delta + c2_2 * c_delta_m_psi
-                + (psi_d * (2.0 * c2_4 - c2_3 + phi_d * (2.0 * c2_6 - 2.0 * c2_5))
-                    + c2_7) * s_delta_m_psi) * s_theta
-                + (phi_d * (phi_d * (c2_5 - c2_6) - 2.0 * c2_4) - phi_dd * c1_3)
-                    * c_theta),
-        l * m_p
-            * (c1_5 * s_delta - 2.0 * l * delta_d * theta_d * s_theta
-                + c2_2 * s_delta_m_psi
-                + (psi_d * (c2_3 - 2.0 * c2_4 + phi_d * (2.0 * c2_5 - 2.0 * c2_6))
-                    - c2_7) * c_delta_m_psi) * c_theta,
+        ((l * delta_d.powi(2) * c_theta + c1_5 * c_delta + c2_2 * c_delta_m_psi
+            + (psi_d * (2.0 * c2_4 - c2_3 + phi_d * (2.0 * c2_6 - 2.0 * c2_5)) + c2_7)
+                * s_delta_m_psi) * s_theta
+            + (phi_d * (phi_d * (c2_5 - c2_6) - 2.0 * c2_4) - phi_dd * c1_3) * c_theta)
+            * l_m_p,
+        (c1_5 * s_delta - 2.0 * delta_d * theta_d * l_s_theta + c2_2 * s_delta_m_psi
+            + (psi_d * (c2_3 - 2.0 * c2_4 + phi_d * (2.0 * c2_5 - 2.0 * c2_6)) - c2_7)
+                * c_delta_m_psi) * c_theta * l_m_p,
     )
 }
 /// The part of c quadratic in the generalized velocities (Coriolis and centrifugal terms), at the ship's current attitude.
@@ -194,14 +196,18 @@ pub fn coriolis(
     ]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
+    let delta_d2_c_theta = delta_d.powi(2) * c_theta;
+    let s_phi_c_delta_m_psi = s_phi * c_delta_m_psi;
+    let delta_d_s_theta = delta_d * s_theta;
+    let l2_m_p = l.powi(2) * m_p;
     Vector3::new(
         l * m_p
-            * (delta_d.powi(2) * s_phi * c_theta * c_delta_m_psi
+            * (delta_d2_c_theta * s_phi_c_delta_m_psi
                 + theta_d
-                    * (theta_d * (s_phi * c_theta * c_delta_m_psi - s_theta * c_phi)
-                        - 2.0 * delta_d * s_theta * s_phi * s_delta_m_psi)),
-        l.powi(2) * m_p * delta_d.powi(2) * s_theta * c_theta,
-        -2.0 * l.powi(2) * m_p * delta_d * theta_d * s_theta * c_theta,
+                    * (theta_d * (c_theta * s_phi_c_delta_m_psi - s_theta * c_phi)
+                        - 2.0 * s_phi * s_delta_m_psi * delta_d_s_theta)),
+        s_theta * l2_m_p * delta_d2_c_theta,
+        -2.0 * theta_d * c_theta * l2_m_p * delta_d_s_theta,
     )
 }
 /// The part of c that remains at q' = 0 with the ship still: the weight, in the ship's tilted frame.
@@ -226,10 +232,12 @@ pub fn gravity(p: &Params, q: &Vector3<f64>, s: &ShipMotion) -> Vector3<f64> {
         psi,
         theta,
     ]);
+    let g_l = g * l;
+    let m_p_g_l = m_p * g_l;
     Vector3::new(
         g * (m_p + m_t) * s_phi * c_psi,
-        g * l * m_p * s_theta * c_delta,
-        g * l * m_p * s_delta * c_theta,
+        s_theta * c_delta * m_p_g_l,
+        s_delta * c_theta * m_p_g_l,
     )
 }
 /// The part of c driven by the ship's motion: every term with a rate or acceleration of heave, roll or pitch. It vanishes when the ship is still.
@@ -273,26 +281,26 @@ pub fn ship_excitation(
     let c1_1 = x * psi_dd;
     let c1_2 = h * c_phi + y * s_phi;
     let c1_3 = z_dd * c_psi - c1_1 - psi_d.powi(2) * c1_2;
+    let h_phi_dd = h * phi_dd;
     let c2_0 = y_d * s_phi;
     let c2_1 = h * s_phi;
     let c2_2 = y * c_phi;
     let c2_3 = phi_d.powi(2);
     let c2_4 = psi_d.powi(2);
     let c2_5 = (h * (-c2_3 - c2_4) + y * phi_dd + 2.0 * y_d * phi_d) * c_phi - c1_1
-        - (h * phi_dd + y * (c2_3 + c2_4)) * s_phi;
+        - (h_phi_dd + y * (c2_3 + c2_4)) * s_phi;
     let c2_6 = x * psi_d;
     let c2_7 = psi_dd * c1_2;
+    let l_m_p = l * m_p;
     Vector3::new(
-        (m_p * c1_3 + m_t * c1_3) * s_phi - h * phi_dd * c1_0 - y * phi_d.powi(2) * c1_0,
-        l * m_p
-            * ((phi_d * (phi_d * (c2_1 - c2_2) - 2.0 * c2_0) - phi_dd * c1_2) * c_theta
-                + (z_dd * c_delta + c2_5 * c_delta_m_psi
-                    + (psi_d * (2.0 * c2_0 - c2_6 + phi_d * (2.0 * c2_2 - 2.0 * c2_1))
-                        + c2_7) * s_delta_m_psi) * s_theta),
-        l * m_p
-            * (z_dd * s_delta + c2_5 * s_delta_m_psi
-                + (psi_d * (c2_6 - 2.0 * c2_0 + phi_d * (2.0 * c2_1 - 2.0 * c2_2))
-                    - c2_7) * c_delta_m_psi) * c_theta,
+        (m_p * c1_3 + m_t * c1_3) * s_phi - c1_0 * h_phi_dd - y * phi_d.powi(2) * c1_0,
+        ((phi_d * (phi_d * (c2_1 - c2_2) - 2.0 * c2_0) - phi_dd * c1_2) * c_theta
+            + (z_dd * c_delta + c2_5 * c_delta_m_psi
+                + (psi_d * (2.0 * c2_0 - c2_6 + phi_d * (2.0 * c2_2 - 2.0 * c2_1))
+                    + c2_7) * s_delta_m_psi) * s_theta) * l_m_p,
+        (z_dd * s_delta + c2_5 * s_delta_m_psi
+            + (psi_d * (c2_6 - 2.0 * c2_0 + phi_d * (2.0 * c2_1 - 2.0 * c2_2)) - c2_7)
+                * c_delta_m_psi) * c_theta * l_m_p,
     )
 }
 /// M and c together, as [`mass_matrix`] and [`bias`] compute them, with the sines, cosines and products they share computed once.
@@ -329,8 +337,11 @@ pub fn mass_matrix_and_bias(
     ]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
-    let m12_0 = l * m_p * (s_theta * s_phi * c_delta_m_psi + c_theta * c_phi);
-    let m13_0 = l * m_p * s_phi * s_delta_m_psi * c_theta;
+    let l_m_p = l * m_p;
+    let m12_0 = (s_theta * s_phi * c_delta_m_psi + c_theta * c_phi) * l_m_p;
+    let c_theta_l_m_p = c_theta * l_m_p;
+    let m13_0 = s_phi * s_delta_m_psi * c_theta_l_m_p;
+    let l2_m_p = l.powi(2) * m_p;
     let c1_0 = h * phi_dd;
     let c1_1 = y * phi_d.powi(2);
     let c1_2 = x * psi_dd;
@@ -338,6 +349,8 @@ pub fn mass_matrix_and_bias(
     let c1_4 = psi_d.powi(2) * c1_3;
     let c1_5 = g + z_dd;
     let c1_6 = c1_5 * c_psi;
+    let c_theta_c_delta_m_psi = c_theta * c_delta_m_psi;
+    let l_s_theta = l * s_theta;
     let c2_0 = phi_d.powi(2);
     let c2_1 = psi_d.powi(2);
     let c2_2 = (h * (-c2_0 - c2_1) + y * phi_dd + 2.0 * y_d * phi_d) * c_phi - c1_2
@@ -353,33 +366,30 @@ pub fn mass_matrix_and_bias(
             m12_0,
             m13_0,
             m12_0,
-            l.powi(2) * m_p,
+            l2_m_p,
             0.0,
             m13_0,
             0.0,
-            l.powi(2) * m_p * c_theta.powi(2),
+            c_theta.powi(2) * l2_m_p,
         ),
         Vector3::new(
             (m_p
                 * (l
                     * (delta_d
-                        * (delta_d * c_theta * c_delta_m_psi
+                        * (delta_d * c_theta_c_delta_m_psi
                             - 2.0 * theta_d * s_theta * s_delta_m_psi)
-                        + theta_d.powi(2) * c_theta * c_delta_m_psi) - c1_2 - c1_4
-                    + c1_6) + m_t * (c1_6 - c1_2 - c1_4)) * s_phi
-                - m_p * (c1_0 + l * theta_d.powi(2) * s_theta * c_phi + c1_1)
+                        + theta_d.powi(2) * c_theta_c_delta_m_psi) - c1_2 - c1_4 + c1_6)
+                + m_t * (c1_6 - c1_2 - c1_4)) * s_phi
+                - m_p * (c1_0 + theta_d.powi(2) * c_phi * l_s_theta + c1_1)
                 - m_t * (c1_0 + c1_1),
-            l * m_p
-                * ((l * delta_d.powi(2) * c_theta + c1_5 * c_delta + c2_2 * c_delta_m_psi
-                    + (psi_d * (2.0 * c2_4 - c2_3 + phi_d * (2.0 * c2_6 - 2.0 * c2_5))
-                        + c2_7) * s_delta_m_psi) * s_theta
-                    + (phi_d * (phi_d * (c2_5 - c2_6) - 2.0 * c2_4) - phi_dd * c1_3)
-                        * c_theta),
-            l * m_p
-                * (c1_5 * s_delta - 2.0 * l * delta_d * theta_d * s_theta
-                    + c2_2 * s_delta_m_psi
-                    + (psi_d * (c2_3 - 2.0 * c2_4 + phi_d * (2.0 * c2_5 - 2.0 * c2_6))
-                        - c2_7) * c_delta_m_psi) * c_theta,
+            ((l * delta_d.powi(2) * c_theta + c1_5 * c_delta + c2_2 * c_delta_m_psi
+                + (psi_d * (2.0 * c2_4 - c2_3 + phi_d * (2.0 * c2_6 - 2.0 * c2_5))
+                    + c2_7) * s_delta_m_psi) * s_theta
+                + (phi_d * (phi_d * (c2_5 - c2_6) - 2.0 * c2_4) - phi_dd * c1_3)
+                    * c_theta) * l_m_p,
+            (c1_5 * s_delta - 2.0 * delta_d * theta_d * l_s_theta + c2_2 * s_delta_m_psi
+                + (psi_d * (c2_3 - 2.0 * c2_4 + phi_d * (2.0 * c2_5 - 2.0 * c2_6))
+                    - c2_7) * c_delta_m_psi) * c_theta_l_m_p,
         ),
     )
 }
@@ -418,35 +428,39 @@ pub fn kinetic_energy(
     ]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
-    let t_0 = h * c_phi;
-    let t_1 = y * s_phi;
+    let h_c_phi = h * c_phi;
+    let t_0 = h_c_phi;
+    let y_s_phi = y * s_phi;
+    let t_1 = y_s_phi;
     let t_2 = t_0 + t_1;
     let t_3 = x * psi_d;
     let t_4 = y_d * s_phi;
     let t_5 = h * s_phi;
     let t_6 = y * c_phi;
     let t_7 = t_4 - t_3 + phi_d * (t_6 - t_5);
-    let t_8 = z_d * s_phi * c_psi;
+    let z_d_c_psi = z_d * c_psi;
+    let t_8 = s_phi * z_d_c_psi;
     let t_9 = y_d * (0.5 * y_d + t_8);
     let t_10 = phi_d
         * (h * (0.5 * h * phi_d - y_d - t_8)
-            + y * (0.5 * y * phi_d + z_d * c_phi * c_psi));
+            + y * (0.5 * y * phi_d + c_phi * z_d_c_psi));
     let t_11 = z_d * s_psi;
     let t_12 = psi_d
-        * (h * (psi_d * (0.5 * t_0 + t_1) - t_11) * c_phi
-            + x * (0.5 * t_3 - t_4 + phi_d * (t_5 - t_6) - z_d * c_psi)
-            + y * (0.5 * y * psi_d * s_phi - t_11) * s_phi);
+        * ((psi_d * (0.5 * t_0 + t_1) - t_11) * h_c_phi
+            + x * (0.5 * t_3 - t_4 + phi_d * (t_5 - t_6) - z_d_c_psi)
+            + (0.5 * psi_d * y_s_phi - t_11) * y_s_phi);
     let t_13 = z_d.powi(2);
+    let delta_d_c_theta = delta_d * c_theta;
+    let psi_d_t = psi_d * t_2;
     m_p
         * (l
-            * (delta_d
-                * (0.5 * l * delta_d * c_theta - psi_d * t_2 * c_delta_m_psi
-                    + z_d * s_delta + t_7 * s_delta_m_psi) * c_theta
+            * ((0.5 * l * delta_d_c_theta - c_delta_m_psi * psi_d_t + z_d * s_delta
+                + t_7 * s_delta_m_psi) * delta_d_c_theta
                 + theta_d
                     * (0.5 * l * theta_d + (y_d * c_phi + phi_d * (-t_0 - t_1)) * c_theta
-                        + (psi_d * t_2 * s_delta_m_psi + z_d * c_delta
-                            + t_7 * c_delta_m_psi) * s_theta)) + t_9 + t_10 + t_12
-            + 0.5 * t_13) + m_t * (t_9 + t_10 + t_12 + 0.5 * t_13)
+                        + (s_delta_m_psi * psi_d_t + z_d * c_delta + t_7 * c_delta_m_psi)
+                            * s_theta)) + t_9 + t_10 + t_12 + 0.5 * t_13)
+        + m_t * (t_9 + t_10 + t_12 + 0.5 * t_13)
 }
 /// The potential energy U of eq. (11), in J, zero at the mean free surface.
 ///

@@ -52,7 +52,8 @@ pub fn mass_matrix(p: &Params, q: &Vector2<f64>, _s: &ShipMotion) -> Matrix2<f64
     let m_p = p.m_p;
     let theta = q[0];
     let (_, c_theta) = crate::trig::sin_cos(theta);
-    Matrix2::new(l.powi(2) * m_p, 0.0, 0.0, l.powi(2) * m_p * c_theta.powi(2))
+    let l2_m_p = l.powi(2) * m_p;
+    Matrix2::new(l2_m_p, 0.0, 0.0, c_theta.powi(2) * l2_m_p)
 }
 /// The bias c(q, q', s, s', s'') of `M q'' + c = f`: everything but the acceleration terms (N for lengths, N m for angles). `bias = coriolis + gravity + ship_excitation`.
 ///
@@ -102,18 +103,16 @@ pub fn bias(
     let c1_7 = h * s_phi;
     let c1_8 = y * c_phi;
     let c1_9 = psi_dd * (h * c_phi + y * s_phi);
+    let l_m_p = l * m_p;
     Vector2::new(
-        l * m_p
-            * ((h * (phi_d.powi(2) * s_phi - c1_0) - y * (phi_d.powi(2) * c_phi + c1_1))
-                * c_theta
-                + (l * delta_d.powi(2) * c_theta + c1_2 * c_delta + c1_5 * c_delta_m_psi
-                    + (psi_d * (phi_d * (2.0 * c1_8 - 2.0 * c1_7) - c1_6) + c1_9)
-                        * s_delta_m_psi) * s_theta),
-        l * m_p
-            * (c1_2 * s_delta - 2.0 * l * delta_d * theta_d * s_theta
-                + c1_5 * s_delta_m_psi
-                + (psi_d * (c1_6 + phi_d * (2.0 * c1_7 - 2.0 * c1_8)) - c1_9)
-                    * c_delta_m_psi) * c_theta,
+        ((h * (phi_d.powi(2) * s_phi - c1_0) - y * (phi_d.powi(2) * c_phi + c1_1))
+            * c_theta
+            + (l * delta_d.powi(2) * c_theta + c1_2 * c_delta + c1_5 * c_delta_m_psi
+                + (psi_d * (phi_d * (2.0 * c1_8 - 2.0 * c1_7) - c1_6) + c1_9)
+                    * s_delta_m_psi) * s_theta) * l_m_p,
+        (c1_2 * s_delta - 2.0 * l * delta_d * theta_d * s_theta + c1_5 * s_delta_m_psi
+            + (psi_d * (c1_6 + phi_d * (2.0 * c1_7 - 2.0 * c1_8)) - c1_9)
+                * c_delta_m_psi) * c_theta * l_m_p,
     )
 }
 /// The part of c quadratic in the generalized velocities (Coriolis and centrifugal terms), at the ship's current attitude.
@@ -134,9 +133,12 @@ pub fn coriolis(
     let theta = q[0];
     let theta_d = q_d[0];
     let (s_theta, c_theta) = crate::trig::sin_cos(theta);
+    let l2_m_p = l.powi(2) * m_p;
+    let s_theta_c_theta = s_theta * c_theta;
+    let l2_m_p_s_theta_c_theta = l2_m_p * s_theta_c_theta;
     Vector2::new(
-        l.powi(2) * m_p * delta_d.powi(2) * s_theta * c_theta,
-        -2.0 * l.powi(2) * m_p * delta_d * theta_d * s_theta * c_theta,
+        delta_d.powi(2) * l2_m_p_s_theta_c_theta,
+        -2.0 * delta_d * theta_d * l2_m_p_s_theta_c_theta,
     )
 }
 /// The part of c that remains at q' = 0 with the ship still: the weight, in the ship's tilted frame.
@@ -155,7 +157,9 @@ pub fn gravity(p: &Params, q: &Vector2<f64>, _s: &ShipMotion) -> Vector2<f64> {
         delta,
         theta,
     ]);
-    Vector2::new(g * l * m_p * s_theta * c_delta, g * l * m_p * s_delta * c_theta)
+    let g_l = g * l;
+    let m_p_g_l = m_p * g_l;
+    Vector2::new(s_theta * c_delta * m_p_g_l, s_delta * c_theta * m_p_g_l)
 }
 /// The part of c driven by the ship's motion: every term with a rate or acceleration of heave, roll or pitch. It vanishes when the ship is still.
 ///
@@ -201,17 +205,16 @@ pub fn ship_excitation(
     let c1_6 = h * s_phi;
     let c1_7 = y * c_phi;
     let c1_8 = psi_dd * (h * c_phi + y * s_phi);
+    let l_m_p = l * m_p;
     Vector2::new(
-        l * m_p
-            * ((h * (phi_d.powi(2) * s_phi - c1_0) - y * (phi_d.powi(2) * c_phi + c1_1))
-                * c_theta
-                + (z_dd * c_delta + c1_4 * c_delta_m_psi
-                    + (psi_d * (phi_d * (2.0 * c1_7 - 2.0 * c1_6) - c1_5) + c1_8)
-                        * s_delta_m_psi) * s_theta),
-        l * m_p
-            * (z_dd * s_delta + c1_4 * s_delta_m_psi
-                + (psi_d * (c1_5 + phi_d * (2.0 * c1_6 - 2.0 * c1_7)) - c1_8)
-                    * c_delta_m_psi) * c_theta,
+        ((h * (phi_d.powi(2) * s_phi - c1_0) - y * (phi_d.powi(2) * c_phi + c1_1))
+            * c_theta
+            + (z_dd * c_delta + c1_4 * c_delta_m_psi
+                + (psi_d * (phi_d * (2.0 * c1_7 - 2.0 * c1_6) - c1_5) + c1_8)
+                    * s_delta_m_psi) * s_theta) * l_m_p,
+        (z_dd * s_delta + c1_4 * s_delta_m_psi
+            + (psi_d * (c1_5 + phi_d * (2.0 * c1_6 - 2.0 * c1_7)) - c1_8)
+                * c_delta_m_psi) * c_theta * l_m_p,
     )
 }
 /// M and c together, as [`mass_matrix`] and [`bias`] compute them, with the sines, cosines and products they share computed once.
@@ -246,6 +249,7 @@ pub fn mass_matrix_and_bias(
     ]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
+    let l2_m_p = l.powi(2) * m_p;
     let c1_0 = phi_dd * c_phi;
     let c1_1 = phi_dd * s_phi;
     let c1_2 = g + z_dd;
@@ -257,21 +261,19 @@ pub fn mass_matrix_and_bias(
     let c1_7 = h * s_phi;
     let c1_8 = y * c_phi;
     let c1_9 = psi_dd * (h * c_phi + y * s_phi);
+    let l_m_p = l * m_p;
     (
-        Matrix2::new(l.powi(2) * m_p, 0.0, 0.0, l.powi(2) * m_p * c_theta.powi(2)),
+        Matrix2::new(l2_m_p, 0.0, 0.0, c_theta.powi(2) * l2_m_p),
         Vector2::new(
-            l * m_p
-                * ((h * (phi_d.powi(2) * s_phi - c1_0)
-                    - y * (phi_d.powi(2) * c_phi + c1_1)) * c_theta
-                    + (l * delta_d.powi(2) * c_theta + c1_2 * c_delta
-                        + c1_5 * c_delta_m_psi
-                        + (psi_d * (phi_d * (2.0 * c1_8 - 2.0 * c1_7) - c1_6) + c1_9)
-                            * s_delta_m_psi) * s_theta),
-            l * m_p
-                * (c1_2 * s_delta - 2.0 * l * delta_d * theta_d * s_theta
-                    + c1_5 * s_delta_m_psi
-                    + (psi_d * (c1_6 + phi_d * (2.0 * c1_7 - 2.0 * c1_8)) - c1_9)
-                        * c_delta_m_psi) * c_theta,
+            ((h * (phi_d.powi(2) * s_phi - c1_0) - y * (phi_d.powi(2) * c_phi + c1_1))
+                * c_theta
+                + (l * delta_d.powi(2) * c_theta + c1_2 * c_delta + c1_5 * c_delta_m_psi
+                    + (psi_d * (phi_d * (2.0 * c1_8 - 2.0 * c1_7) - c1_6) + c1_9)
+                        * s_delta_m_psi) * s_theta) * l_m_p,
+            (c1_2 * s_delta - 2.0 * l * delta_d * theta_d * s_theta
+                + c1_5 * s_delta_m_psi
+                + (psi_d * (c1_6 + phi_d * (2.0 * c1_7 - 2.0 * c1_8)) - c1_9)
+                    * c_delta_m_psi) * c_theta * l_m_p,
         ),
     )
 }
@@ -311,26 +313,30 @@ pub fn kinetic_energy(
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
     let t_0 = y * c_phi - h * s_phi;
     let t_1 = h * c_phi;
-    let t_2 = y * s_phi;
+    let y_s_phi = y * s_phi;
+    let t_2 = y_s_phi;
     let t_3 = t_1 + t_2;
+    let z_d_c_psi = z_d * c_psi;
+    let y_phi_d = y * phi_d;
     let t_4 = phi_d
-        * (h * (0.5 * h * phi_d - z_d * s_phi * c_psi)
-            + y * (0.5 * y * phi_d + z_d * c_phi * c_psi));
+        * (h * (0.5 * h * phi_d - s_phi * z_d_c_psi)
+            + y * (0.5 * y_phi_d + c_phi * z_d_c_psi));
     let t_5 = z_d * s_psi;
     let t_6 = psi_d
         * (h * (x * phi_d * s_phi + (psi_d * (0.5 * t_1 + t_2) - t_5) * c_phi)
-            + x * (0.5 * x * psi_d - y * phi_d * c_phi - z_d * c_psi)
-            + y * (0.5 * y * psi_d * s_phi - t_5) * s_phi);
+            + x * (0.5 * x * psi_d - c_phi * y_phi_d - z_d_c_psi)
+            + (0.5 * psi_d * y_s_phi - t_5) * y_s_phi);
     let t_7 = z_d.powi(2);
+    let delta_d_c_theta = delta_d * c_theta;
+    let phi_d_t = phi_d * t_0;
     m_p
         * (l
-            * (delta_d
-                * (0.5 * l * delta_d * c_theta + phi_d * t_0 * s_delta_m_psi
-                    + psi_d * (-x * s_delta_m_psi - t_3 * c_delta_m_psi) + z_d * s_delta)
-                * c_theta
+            * ((0.5 * l * delta_d_c_theta + s_delta_m_psi * phi_d_t
+                + psi_d * (-x * s_delta_m_psi - t_3 * c_delta_m_psi) + z_d * s_delta)
+                * delta_d_c_theta
                 + theta_d
                     * (0.5 * l * theta_d - phi_d * t_3 * c_theta
-                        + (phi_d * t_0 * c_delta_m_psi
+                        + (c_delta_m_psi * phi_d_t
                             + psi_d * (t_3 * s_delta_m_psi - x * c_delta_m_psi)
                             + z_d * c_delta) * s_theta)) + t_4 + t_6 + 0.5 * t_7)
         + m_t * (t_4 + t_6 + 0.5 * t_7)
