@@ -58,12 +58,29 @@ fn tree_ops_rec(e: Expr, memo: &mut HashMap<Expr, OpCount>) -> OpCount {
     c
 }
 
+/// The coefficient shared by every term of a sum of two or more non-constant terms, when it
+/// is not one and multiplies exactly (an integer or a binary fraction): emitted once.
+fn common_factor_of_sum(terms: &[(Expr, Rational)]) -> Option<Rational> {
+    let k = terms.first()?.1.abs();
+    let d = k.denom();
+    let exact = k.is_integer() || d & (d - 1) == 0;
+    (terms.len() >= 2
+        && !k.is_one()
+        && exact
+        && terms.iter().all(|(t, c)| !t.is_one() && c.abs() == k))
+        .then_some(k)
+}
+
 /// The operations of a node itself, children excluded.
 fn own_ops(e: Expr) -> OpCount {
     let mut c = OpCount::default();
     match &*e.node() {
         Node::Num(_) | Node::Sym(_) => {}
         Node::Sin(_) | Node::Cos(_) => c.trig = 1,
+        Node::Add(terms) if common_factor_of_sum(terms).is_some() => {
+            c.add = terms.len() - 1;
+            c.mul = 1;
+        }
         Node::Add(terms) => {
             c.add = terms.len().saturating_sub(1);
             // As emitted: `2.0 * t`, `0.5 * t`, `t / 3.0`, `2.0 * t / 3.0`.
@@ -789,6 +806,14 @@ fn tokens_of(e: Expr, names: &Scope, expand_self: bool) -> (TokenStream, Prec) {
                 };
                 (quote! { #numer / #d }, 1)
             }
+        }
+        Node::Add(terms) if common_factor_of_sum(terms).is_some() => {
+            // `2.0 * (a - b)` rather than `2.0 * a - 2.0 * b`.
+            let k = common_factor_of_sum(terms).expect("checked");
+            let inner = Expr::sum_of(terms.iter().map(|&(t, c)| (t, c / k)));
+            let (tt, _) = tokens_of(inner, names, true);
+            let lit = float_literal(k.to_f64());
+            (quote! { #lit * (#tt) }, 1)
         }
         Node::Add(terms) => {
             // A positive term first reads better: `a - b` rather than `-b + a`.

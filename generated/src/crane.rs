@@ -158,12 +158,12 @@ pub fn bias(
             - m_p * (c1_0 + theta_d.powi(2) * c_phi * l_s_theta + c1_1)
             - m_t * (c1_0 + c1_1),
         ((l * delta_d.powi(2) * c_theta + c1_5 * c_delta + c2_2 * c_delta_m_psi
-            + (psi_d * (2.0 * c2_4 - c2_3 + phi_d * (2.0 * c2_6 - 2.0 * c2_5)) + c2_7)
+            + (psi_d * (2.0 * c2_4 - c2_3 + phi_d * (2.0 * (c2_6 - c2_5))) + c2_7)
                 * s_delta_m_psi) * s_theta
             + (phi_d * (phi_d * (c2_5 - c2_6) - 2.0 * c2_4) - phi_dd * c1_3) * c_theta)
             * l_m_p,
         (c1_5 * s_delta - 2.0 * delta_d * theta_d * l_s_theta + c2_2 * s_delta_m_psi
-            + (psi_d * (c2_3 - 2.0 * c2_4 + phi_d * (2.0 * c2_5 - 2.0 * c2_6)) - c2_7)
+            + (psi_d * (c2_3 - 2.0 * c2_4 + phi_d * (2.0 * (c2_5 - c2_6))) - c2_7)
                 * c_delta_m_psi) * c_theta * l_m_p,
     )
 }
@@ -296,10 +296,10 @@ pub fn ship_excitation(
         (m_p * c1_3 + m_t * c1_3) * s_phi - c1_0 * h_phi_dd - y * phi_d.powi(2) * c1_0,
         ((phi_d * (phi_d * (c2_1 - c2_2) - 2.0 * c2_0) - phi_dd * c1_2) * c_theta
             + (z_dd * c_delta + c2_5 * c_delta_m_psi
-                + (psi_d * (2.0 * c2_0 - c2_6 + phi_d * (2.0 * c2_2 - 2.0 * c2_1))
-                    + c2_7) * s_delta_m_psi) * s_theta) * l_m_p,
+                + (psi_d * (2.0 * c2_0 - c2_6 + phi_d * (2.0 * (c2_2 - c2_1))) + c2_7)
+                    * s_delta_m_psi) * s_theta) * l_m_p,
         (z_dd * s_delta + c2_5 * s_delta_m_psi
-            + (psi_d * (c2_6 - 2.0 * c2_0 + phi_d * (2.0 * c2_1 - 2.0 * c2_2)) - c2_7)
+            + (psi_d * (c2_6 - 2.0 * c2_0 + phi_d * (2.0 * (c2_1 - c2_2))) - c2_7)
                 * c_delta_m_psi) * c_theta * l_m_p,
     )
 }
@@ -383,13 +383,13 @@ pub fn mass_matrix_and_bias(
                 - m_p * (c1_0 + theta_d.powi(2) * c_phi * l_s_theta + c1_1)
                 - m_t * (c1_0 + c1_1),
             ((l * delta_d.powi(2) * c_theta + c1_5 * c_delta + c2_2 * c_delta_m_psi
-                + (psi_d * (2.0 * c2_4 - c2_3 + phi_d * (2.0 * c2_6 - 2.0 * c2_5))
-                    + c2_7) * s_delta_m_psi) * s_theta
+                + (psi_d * (2.0 * c2_4 - c2_3 + phi_d * (2.0 * (c2_6 - c2_5))) + c2_7)
+                    * s_delta_m_psi) * s_theta
                 + (phi_d * (phi_d * (c2_5 - c2_6) - 2.0 * c2_4) - phi_dd * c1_3)
                     * c_theta) * l_m_p,
             (c1_5 * s_delta - 2.0 * delta_d * theta_d * l_s_theta + c2_2 * s_delta_m_psi
-                + (psi_d * (c2_3 - 2.0 * c2_4 + phi_d * (2.0 * c2_5 - 2.0 * c2_6))
-                    - c2_7) * c_delta_m_psi) * c_theta_l_m_p,
+                + (psi_d * (c2_3 - 2.0 * c2_4 + phi_d * (2.0 * (c2_5 - c2_6))) - c2_7)
+                    * c_delta_m_psi) * c_theta_l_m_p,
         ),
     )
 }

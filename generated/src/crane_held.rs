@@ -108,11 +108,11 @@ pub fn bias(
         ((h * (phi_d.powi(2) * s_phi - c1_0) - y * (phi_d.powi(2) * c_phi + c1_1))
             * c_theta
             + (l * delta_d.powi(2) * c_theta + c1_2 * c_delta + c1_5 * c_delta_m_psi
-                + (psi_d * (phi_d * (2.0 * c1_8 - 2.0 * c1_7) - c1_6) + c1_9)
+                + (psi_d * (phi_d * (2.0 * (c1_8 - c1_7)) - c1_6) + c1_9)
                     * s_delta_m_psi) * s_theta) * l_m_p,
         (c1_2 * s_delta - 2.0 * l * delta_d * theta_d * s_theta + c1_5 * s_delta_m_psi
-            + (psi_d * (c1_6 + phi_d * (2.0 * c1_7 - 2.0 * c1_8)) - c1_9)
-                * c_delta_m_psi) * c_theta * l_m_p,
+            + (psi_d * (c1_6 + phi_d * (2.0 * (c1_7 - c1_8))) - c1_9) * c_delta_m_psi)
+            * c_theta * l_m_p,
     )
 }
 /// The part of c quadratic in the generalized velocities (Coriolis and centrifugal terms), at the ship's current attitude.
@@ -210,11 +210,11 @@ pub fn ship_excitation(
         ((h * (phi_d.powi(2) * s_phi - c1_0) - y * (phi_d.powi(2) * c_phi + c1_1))
             * c_theta
             + (z_dd * c_delta + c1_4 * c_delta_m_psi
-                + (psi_d * (phi_d * (2.0 * c1_7 - 2.0 * c1_6) - c1_5) + c1_8)
+                + (psi_d * (phi_d * (2.0 * (c1_7 - c1_6)) - c1_5) + c1_8)
                     * s_delta_m_psi) * s_theta) * l_m_p,
         (z_dd * s_delta + c1_4 * s_delta_m_psi
-            + (psi_d * (c1_5 + phi_d * (2.0 * c1_6 - 2.0 * c1_7)) - c1_8)
-                * c_delta_m_psi) * c_theta * l_m_p,
+            + (psi_d * (c1_5 + phi_d * (2.0 * (c1_6 - c1_7))) - c1_8) * c_delta_m_psi)
+            * c_theta * l_m_p,
     )
 }
 /// M and c together, as [`mass_matrix`] and [`bias`] compute them, with the sines, cosines and products they share computed once.
@@ -268,11 +268,11 @@ pub fn mass_matrix_and_bias(
             ((h * (phi_d.powi(2) * s_phi - c1_0) - y * (phi_d.powi(2) * c_phi + c1_1))
                 * c_theta
                 + (l * delta_d.powi(2) * c_theta + c1_2 * c_delta + c1_5 * c_delta_m_psi
-                    + (psi_d * (phi_d * (2.0 * c1_8 - 2.0 * c1_7) - c1_6) + c1_9)
+                    + (psi_d * (phi_d * (2.0 * (c1_8 - c1_7)) - c1_6) + c1_9)
                         * s_delta_m_psi) * s_theta) * l_m_p,
             (c1_2 * s_delta - 2.0 * l * delta_d * theta_d * s_theta
                 + c1_5 * s_delta_m_psi
-                + (psi_d * (c1_6 + phi_d * (2.0 * c1_7 - 2.0 * c1_8)) - c1_9)
+                + (psi_d * (c1_6 + phi_d * (2.0 * (c1_7 - c1_8))) - c1_9)
                     * c_delta_m_psi) * c_theta * l_m_p,
         ),
     )
