@@ -68,7 +68,7 @@ fn common_factor_of_sum(terms: &[(Expr, Rational)]) -> Option<Rational> {
         && !k.is_one()
         && exact
         && terms.iter().all(|(t, c)| !t.is_one() && c.abs() == k))
-        .then_some(k)
+    .then_some(k)
 }
 
 /// The operations of a node itself, children excluded.
@@ -401,7 +401,7 @@ fn lower_forms(outputs: &[Output], use_compact: bool, opts: Lowering) -> Body {
             if matches!(&*e.node(), Node::Mul(_)) {
                 muls.push(e);
             }
-            stack.extend(e.children());
+            stack.extend(eval_children(e));
         }
         muls.sort_by(|a, b| a.structural_cmp(*b));
         let label = |it: Item, temps: &[Pair]| -> String {
@@ -449,7 +449,7 @@ fn lower_forms(outputs: &[Output], use_compact: bool, opts: Lowering) -> Body {
             lets.push(quote! { let #ident = #tokens; });
             // The node's own operations and those of its children evaluated inline.
             let mut own = planned_ops(n, &names);
-            for ch in n.children() {
+            for ch in eval_children(n) {
                 if !names.contains_key(&ch) {
                     own.plus(unshared_ops(ch, &names));
                 }
@@ -496,7 +496,7 @@ fn count_refs(e: Expr, refs: &mut HashMap<Expr, usize>, order: &mut Vec<Expr>) {
     {
         return;
     }
-    for c in e.children() {
+    for c in eval_children(e) {
         count_refs(c, refs, order);
     }
 }
@@ -505,30 +505,69 @@ fn post_order(e: Expr, seen: &mut std::collections::HashSet<Expr>, out: &mut Vec
     if !seen.insert(e) {
         return;
     }
-    for c in e.children() {
+    for c in eval_children(e) {
         post_order(c, seen, out);
     }
     out.push(e);
+}
+
+/// The node of a factor's power, `b^x` for `|x| >= 2`: shared like any other node when two
+/// products (or a product and a sum) use the same power.
+fn power_node(b: Expr, x: i32) -> Option<Expr> {
+    (x.abs() >= 2).then(|| Expr::product_of([(b, x.abs())]))
+}
+
+/// The values a node is computed from: its children, with a product's powers `b^x` as nodes
+/// of their own (a lone power `b^x` is computed from `b`).
+fn eval_children(e: Expr) -> Vec<Expr> {
+    match &*e.node() {
+        Node::Mul(f) if f.len() == 1 => vec![f[0].0],
+        Node::Mul(f) => f
+            .iter()
+            .map(|&(b, x)| power_node(b, x).unwrap_or(b))
+            .collect(),
+        _ => e.children(),
+    }
 }
 
 /// The operations of a node itself as emitted: a product with regrouped factors costs one
 /// multiplication per item after the first (the pairs' own cost is counted once, when they
 /// are written).
 fn planned_ops(e: Expr, scope: &Scope) -> OpCount {
-    let Some(items) = scope.muls.get(&e) else {
+    if !matches!(&*e.node(), Node::Mul(_)) {
         return own_ops(e);
+    }
+    let factors = e.factors();
+    let items: Vec<Item> = scope.muls.get(&e).cloned().unwrap_or_else(|| {
+        factors
+            .iter()
+            .filter(|f| f.1 > 0)
+            .map(|&(b, x)| Item::Factor(b, x))
+            .collect()
+    });
+    let den: Vec<Item> = factors
+        .iter()
+        .filter(|f| f.1 < 0)
+        .map(|&(b, x)| Item::Factor(b, -x))
+        .collect();
+    let cost = |list: &[Item]| -> usize {
+        list.len().saturating_sub(1)
+            + list
+                .iter()
+                .map(|&it| scope.item_cost(it, Some(e)))
+                .sum::<usize>()
     };
-    let mut c = own_ops(e);
-    let den: i32 = e.factors().iter().filter(|f| f.1 < 0).map(|f| -f.1).sum();
-    c.mul = (items.len() - 1) + items.iter().map(|&it| item_powers(it)).sum::<usize>();
-    c.mul += (den.max(1) - 1) as usize;
-    c
+    OpCount {
+        mul: cost(&items) + cost(&den),
+        div: usize::from(!den.is_empty()),
+        ..OpCount::default()
+    }
 }
 
 /// Operations of an output expression that are not inside a named binding.
 fn unshared_ops(e: Expr, names: &Scope) -> OpCount {
     let mut c = planned_ops(e, names);
-    for ch in e.children() {
+    for ch in eval_children(e) {
         if !names.contains_key(&ch) {
             c.plus(unshared_ops(ch, names));
         }
@@ -580,12 +619,46 @@ impl Scope {
         self.names.get(e)
     }
 
+    /// The name of a factor's power node, unless that node is the product being written.
+    fn power_name(&self, b: Expr, x: i32, owner: Option<Expr>) -> Option<&String> {
+        let p = power_node(b, x)?;
+        if Some(p) == owner {
+            return None;
+        }
+        self.names.get(&p)
+    }
+
+    /// Multiplications of an item's own power (`x.powi(3)` is two) charged to the product
+    /// `owner`: only a lone power `b^x` pays for itself; inside a larger product the power is
+    /// a child node of its own, named or costed once where it is evaluated.
+    fn item_cost(&self, it: Item, owner: Option<Expr>) -> usize {
+        match it {
+            Item::Factor(b, x) if x > 1 && power_node(b, x) == owner => (x - 1) as usize,
+            _ => 0,
+        }
+    }
+
+    /// Multiplications of a pair's factor: a power that is not a named node is computed in
+    /// the pair itself.
+    fn pair_item_cost(&self, it: Item) -> usize {
+        match it {
+            Item::Factor(b, x) if x > 1 && self.power_name(b, x, None).is_none() => {
+                (x - 1) as usize
+            }
+            _ => 0,
+        }
+    }
+
     /// Tokens of a factor item (writing the pair's `let` first if needed).
-    fn item_tokens(&self, it: Item) -> TokenStream {
+    fn item_tokens(&self, it: Item, owner: Option<Expr>) -> TokenStream {
         match it {
             Item::Temp(t) => {
                 self.ensure_temp(t);
                 let id = format_ident!("{}", self.temps[t].2);
+                quote! { #id }
+            }
+            Item::Factor(b, x) if self.power_name(b, x, owner).is_some() => {
+                let id = format_ident!("{}", self.power_name(b, x, owner).expect("checked"));
                 quote! { #id }
             }
             Item::Factor(b, x) => {
@@ -607,13 +680,13 @@ impl Scope {
         }
         self.emitted.borrow_mut()[t] = true;
         let (a, b, name) = self.temps[t].clone();
-        let (ta, tb) = (self.item_tokens(a), self.item_tokens(b));
+        let (ta, tb) = (self.item_tokens(a, None), self.item_tokens(b, None));
         let id = format_ident!("{}", name);
         self.pending
             .borrow_mut()
             .push(quote! { let #id = #ta * #tb; });
         let mut c = self.temp_ops.get();
-        c.mul += 1 + item_powers(a) + item_powers(b);
+        c.mul += 1 + self.pair_item_cost(a) + self.pair_item_cost(b);
         self.temp_ops.set(c);
     }
 
@@ -626,14 +699,6 @@ impl Scope {
 type Pair = (Item, Item, String);
 /// Names an item for the name of a pair, given the pairs made so far.
 type Labeler<'a> = dyn Fn(Item, &[Pair]) -> String + 'a;
-
-/// Multiplications of an item's own power: `x.powi(3)` is two.
-fn item_powers(it: Item) -> usize {
-    match it {
-        Item::Factor(_, x) if x > 1 => (x - 1) as usize,
-        _ => 0,
-    }
-}
 
 /// Regroup the factors of the products in `muls` into pairs shared by two or more products,
 /// round by round (most shared pair first, ties in the items' order) until no pair is shared.
@@ -781,13 +846,16 @@ fn tokens_of(e: Expr, names: &Scope, expand_self: bool) -> (TokenStream, Prec) {
             let mut num: Vec<TokenStream> = Vec::new();
             let mut den: Vec<TokenStream> = Vec::new();
             if let Some(items) = names.muls.get(&e) {
-                num = items.iter().map(|&it| names.item_tokens(it)).collect();
+                num = items
+                    .iter()
+                    .map(|&it| names.item_tokens(it, Some(e)))
+                    .collect();
             }
             for &(b, x) in factors.iter() {
                 if x > 0 && names.muls.contains_key(&e) {
                     continue;
                 }
-                let f = names.item_tokens(Item::Factor(b, x.abs()));
+                let f = names.item_tokens(Item::Factor(b, x.abs()), Some(e));
                 if x > 0 { num.push(f) } else { den.push(f) }
             }
             let numer = if num.is_empty() {

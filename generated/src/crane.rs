@@ -75,7 +75,8 @@ pub fn mass_matrix(p: &Params, q: &Vector3<f64>, s: &ShipMotion) -> Matrix3<f64>
     let l_m_p = l * m_p;
     let m12_0 = (s_theta * s_phi * c_delta_m_psi + c_theta * c_phi) * l_m_p;
     let m13_0 = s_phi * s_delta_m_psi * c_theta * l_m_p;
-    let l2_m_p = l.powi(2) * m_p;
+    let m22_0 = l.powi(2);
+    let l2_m_p = m22_0 * m_p;
     Matrix3::new(
         m_p + m_t,
         m12_0,
@@ -129,23 +130,24 @@ pub fn bias(
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
     let c1_0 = h * phi_dd;
-    let c1_1 = y * phi_d.powi(2);
-    let c1_2 = x * psi_dd;
-    let c1_3 = h * c_phi + y * s_phi;
-    let c1_4 = psi_d.powi(2) * c1_3;
-    let c1_5 = g + z_dd;
-    let c1_6 = c1_5 * c_psi;
+    let c1_1 = theta_d.powi(2);
+    let c1_2 = phi_d.powi(2);
+    let c1_3 = y * c1_2;
+    let c1_4 = x * psi_dd;
+    let c1_5 = psi_d.powi(2);
+    let c1_6 = h * c_phi + y * s_phi;
+    let c1_7 = c1_5 * c1_6;
+    let c1_8 = g + z_dd;
+    let c1_9 = c1_8 * c_psi;
     let c_theta_c_delta_m_psi = c_theta * c_delta_m_psi;
     let l_s_theta = l * s_theta;
-    let c2_0 = phi_d.powi(2);
-    let c2_1 = psi_d.powi(2);
-    let c2_2 = (h * (-c2_0 - c2_1) + y * phi_dd + 2.0 * y_d * phi_d) * c_phi - c1_2
-        - (c1_0 + y * (c2_0 + c2_1)) * s_phi;
-    let c2_3 = x * psi_d;
-    let c2_4 = y_d * s_phi;
-    let c2_5 = h * s_phi;
-    let c2_6 = y * c_phi;
-    let c2_7 = psi_dd * c1_3;
+    let c2_0 = (h * (-c1_2 - c1_5) + y * phi_dd + 2.0 * y_d * phi_d) * c_phi - c1_4
+        - (c1_0 + y * (c1_2 + c1_5)) * s_phi;
+    let c2_1 = x * psi_d;
+    let c2_2 = y_d * s_phi;
+    let c2_3 = h * s_phi;
+    let c2_4 = y * c_phi;
+    let c2_5 = psi_dd * c1_6;
     let l_m_p = l * m_p;
     Vector3::new(
         (m_p
@@ -153,17 +155,16 @@ pub fn bias(
                 * (delta_d
                     * (delta_d * c_theta_c_delta_m_psi
                         - 2.0 * theta_d * s_theta * s_delta_m_psi)
-                    + theta_d.powi(2) * c_theta_c_delta_m_psi) - c1_2 - c1_4 + c1_6)
-            + m_t * (c1_6 - c1_2 - c1_4)) * s_phi
-            - m_p * (c1_0 + theta_d.powi(2) * c_phi * l_s_theta + c1_1)
-            - m_t * (c1_0 + c1_1),
-        ((l * delta_d.powi(2) * c_theta + c1_5 * c_delta + c2_2 * c_delta_m_psi
-            + (psi_d * (2.0 * c2_4 - c2_3 + phi_d * (2.0 * (c2_6 - c2_5))) + c2_7)
+                    + c1_1 * c_theta_c_delta_m_psi) - c1_4 - c1_7 + c1_9)
+            + m_t * (c1_9 - c1_4 - c1_7)) * s_phi
+            - m_p * (c1_0 + c1_1 * c_phi * l_s_theta + c1_3) - m_t * (c1_0 + c1_3),
+        ((l * delta_d.powi(2) * c_theta + c1_8 * c_delta + c2_0 * c_delta_m_psi
+            + (psi_d * (2.0 * c2_2 - c2_1 + phi_d * (2.0 * (c2_4 - c2_3))) + c2_5)
                 * s_delta_m_psi) * s_theta
-            + (phi_d * (phi_d * (c2_5 - c2_6) - 2.0 * c2_4) - phi_dd * c1_3) * c_theta)
+            + (phi_d * (phi_d * (c2_3 - c2_4) - 2.0 * c2_2) - phi_dd * c1_6) * c_theta)
             * l_m_p,
-        (c1_5 * s_delta - 2.0 * delta_d * theta_d * l_s_theta + c2_2 * s_delta_m_psi
-            + (psi_d * (c2_3 - 2.0 * c2_4 + phi_d * (2.0 * (c2_5 - c2_6))) - c2_7)
+        (c1_8 * s_delta - 2.0 * delta_d * theta_d * l_s_theta + c2_0 * s_delta_m_psi
+            + (psi_d * (c2_1 - 2.0 * c2_2 + phi_d * (2.0 * (c2_3 - c2_4))) - c2_5)
                 * c_delta_m_psi) * c_theta * l_m_p,
     )
 }
@@ -196,10 +197,12 @@ pub fn coriolis(
     ]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
-    let delta_d2_c_theta = delta_d.powi(2) * c_theta;
+    let c1_0 = delta_d.powi(2);
+    let delta_d2_c_theta = c1_0 * c_theta;
     let s_phi_c_delta_m_psi = s_phi * c_delta_m_psi;
     let delta_d_s_theta = delta_d * s_theta;
-    let l2_m_p = l.powi(2) * m_p;
+    let c2_0 = l.powi(2);
+    let l2_m_p = c2_0 * m_p;
     Vector3::new(
         l * m_p
             * (delta_d2_c_theta * s_phi_c_delta_m_psi
@@ -278,28 +281,28 @@ pub fn ship_excitation(
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
     let c1_0 = m_p + m_t;
-    let c1_1 = x * psi_dd;
-    let c1_2 = h * c_phi + y * s_phi;
-    let c1_3 = z_dd * c_psi - c1_1 - psi_d.powi(2) * c1_2;
+    let c1_1 = phi_d.powi(2);
+    let c1_2 = x * psi_dd;
+    let c1_3 = psi_d.powi(2);
+    let c1_4 = h * c_phi + y * s_phi;
+    let c1_5 = z_dd * c_psi - c1_2 - c1_3 * c1_4;
     let h_phi_dd = h * phi_dd;
     let c2_0 = y_d * s_phi;
     let c2_1 = h * s_phi;
     let c2_2 = y * c_phi;
-    let c2_3 = phi_d.powi(2);
-    let c2_4 = psi_d.powi(2);
-    let c2_5 = (h * (-c2_3 - c2_4) + y * phi_dd + 2.0 * y_d * phi_d) * c_phi - c1_1
-        - (h_phi_dd + y * (c2_3 + c2_4)) * s_phi;
-    let c2_6 = x * psi_d;
-    let c2_7 = psi_dd * c1_2;
+    let c2_3 = (h * (-c1_1 - c1_3) + y * phi_dd + 2.0 * y_d * phi_d) * c_phi - c1_2
+        - (h_phi_dd + y * (c1_1 + c1_3)) * s_phi;
+    let c2_4 = x * psi_d;
+    let c2_5 = psi_dd * c1_4;
     let l_m_p = l * m_p;
     Vector3::new(
-        (m_p * c1_3 + m_t * c1_3) * s_phi - c1_0 * h_phi_dd - y * phi_d.powi(2) * c1_0,
-        ((phi_d * (phi_d * (c2_1 - c2_2) - 2.0 * c2_0) - phi_dd * c1_2) * c_theta
-            + (z_dd * c_delta + c2_5 * c_delta_m_psi
-                + (psi_d * (2.0 * c2_0 - c2_6 + phi_d * (2.0 * (c2_2 - c2_1))) + c2_7)
+        (m_p * c1_5 + m_t * c1_5) * s_phi - c1_0 * h_phi_dd - y * c1_1 * c1_0,
+        ((phi_d * (phi_d * (c2_1 - c2_2) - 2.0 * c2_0) - phi_dd * c1_4) * c_theta
+            + (z_dd * c_delta + c2_3 * c_delta_m_psi
+                + (psi_d * (2.0 * c2_0 - c2_4 + phi_d * (2.0 * (c2_2 - c2_1))) + c2_5)
                     * s_delta_m_psi) * s_theta) * l_m_p,
-        (z_dd * s_delta + c2_5 * s_delta_m_psi
-            + (psi_d * (c2_6 - 2.0 * c2_0 + phi_d * (2.0 * (c2_1 - c2_2))) - c2_7)
+        (z_dd * s_delta + c2_3 * s_delta_m_psi
+            + (psi_d * (c2_4 - 2.0 * c2_0 + phi_d * (2.0 * (c2_1 - c2_2))) - c2_5)
                 * c_delta_m_psi) * c_theta * l_m_p,
     )
 }
@@ -341,25 +344,27 @@ pub fn mass_matrix_and_bias(
     let m12_0 = (s_theta * s_phi * c_delta_m_psi + c_theta * c_phi) * l_m_p;
     let c_theta_l_m_p = c_theta * l_m_p;
     let m13_0 = s_phi * s_delta_m_psi * c_theta_l_m_p;
-    let l2_m_p = l.powi(2) * m_p;
+    let m22_0 = l.powi(2);
+    let l2_m_p = m22_0 * m_p;
     let c1_0 = h * phi_dd;
-    let c1_1 = y * phi_d.powi(2);
-    let c1_2 = x * psi_dd;
-    let c1_3 = h * c_phi + y * s_phi;
-    let c1_4 = psi_d.powi(2) * c1_3;
-    let c1_5 = g + z_dd;
-    let c1_6 = c1_5 * c_psi;
+    let c1_1 = theta_d.powi(2);
+    let c1_2 = phi_d.powi(2);
+    let c1_3 = y * c1_2;
+    let c1_4 = x * psi_dd;
+    let c1_5 = psi_d.powi(2);
+    let c1_6 = h * c_phi + y * s_phi;
+    let c1_7 = c1_5 * c1_6;
+    let c1_8 = g + z_dd;
+    let c1_9 = c1_8 * c_psi;
     let c_theta_c_delta_m_psi = c_theta * c_delta_m_psi;
     let l_s_theta = l * s_theta;
-    let c2_0 = phi_d.powi(2);
-    let c2_1 = psi_d.powi(2);
-    let c2_2 = (h * (-c2_0 - c2_1) + y * phi_dd + 2.0 * y_d * phi_d) * c_phi - c1_2
-        - (c1_0 + y * (c2_0 + c2_1)) * s_phi;
-    let c2_3 = x * psi_d;
-    let c2_4 = y_d * s_phi;
-    let c2_5 = h * s_phi;
-    let c2_6 = y * c_phi;
-    let c2_7 = psi_dd * c1_3;
+    let c2_0 = (h * (-c1_2 - c1_5) + y * phi_dd + 2.0 * y_d * phi_d) * c_phi - c1_4
+        - (c1_0 + y * (c1_2 + c1_5)) * s_phi;
+    let c2_1 = x * psi_d;
+    let c2_2 = y_d * s_phi;
+    let c2_3 = h * s_phi;
+    let c2_4 = y * c_phi;
+    let c2_5 = psi_dd * c1_6;
     (
         Matrix3::new(
             m_p + m_t,
@@ -378,17 +383,16 @@ pub fn mass_matrix_and_bias(
                     * (delta_d
                         * (delta_d * c_theta_c_delta_m_psi
                             - 2.0 * theta_d * s_theta * s_delta_m_psi)
-                        + theta_d.powi(2) * c_theta_c_delta_m_psi) - c1_2 - c1_4 + c1_6)
-                + m_t * (c1_6 - c1_2 - c1_4)) * s_phi
-                - m_p * (c1_0 + theta_d.powi(2) * c_phi * l_s_theta + c1_1)
-                - m_t * (c1_0 + c1_1),
-            ((l * delta_d.powi(2) * c_theta + c1_5 * c_delta + c2_2 * c_delta_m_psi
-                + (psi_d * (2.0 * c2_4 - c2_3 + phi_d * (2.0 * (c2_6 - c2_5))) + c2_7)
+                        + c1_1 * c_theta_c_delta_m_psi) - c1_4 - c1_7 + c1_9)
+                + m_t * (c1_9 - c1_4 - c1_7)) * s_phi
+                - m_p * (c1_0 + c1_1 * c_phi * l_s_theta + c1_3) - m_t * (c1_0 + c1_3),
+            ((l * delta_d.powi(2) * c_theta + c1_8 * c_delta + c2_0 * c_delta_m_psi
+                + (psi_d * (2.0 * c2_2 - c2_1 + phi_d * (2.0 * (c2_4 - c2_3))) + c2_5)
                     * s_delta_m_psi) * s_theta
-                + (phi_d * (phi_d * (c2_5 - c2_6) - 2.0 * c2_4) - phi_dd * c1_3)
+                + (phi_d * (phi_d * (c2_3 - c2_4) - 2.0 * c2_2) - phi_dd * c1_6)
                     * c_theta) * l_m_p,
-            (c1_5 * s_delta - 2.0 * delta_d * theta_d * l_s_theta + c2_2 * s_delta_m_psi
-                + (psi_d * (c2_3 - 2.0 * c2_4 + phi_d * (2.0 * (c2_5 - c2_6))) - c2_7)
+            (c1_8 * s_delta - 2.0 * delta_d * theta_d * l_s_theta + c2_0 * s_delta_m_psi
+                + (psi_d * (c2_1 - 2.0 * c2_2 + phi_d * (2.0 * (c2_3 - c2_4))) - c2_5)
                     * c_delta_m_psi) * c_theta_l_m_p,
         ),
     )

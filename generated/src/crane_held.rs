@@ -52,7 +52,8 @@ pub fn mass_matrix(p: &Params, q: &Vector2<f64>, _s: &ShipMotion) -> Matrix2<f64
     let m_p = p.m_p;
     let theta = q[0];
     let (_, c_theta) = crate::trig::sin_cos(theta);
-    let l2_m_p = l.powi(2) * m_p;
+    let m11_0 = l.powi(2);
+    let l2_m_p = m11_0 * m_p;
     Matrix2::new(l2_m_p, 0.0, 0.0, c_theta.powi(2) * l2_m_p)
 }
 /// The bias c(q, q', s, s', s'') of `M q'' + c = f`: everything but the acceleration terms (N for lengths, N m for angles). `bias = coriolis + gravity + ship_excitation`.
@@ -92,25 +93,24 @@ pub fn bias(
     ]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
-    let c1_0 = phi_dd * c_phi;
-    let c1_1 = phi_dd * s_phi;
-    let c1_2 = g + z_dd;
-    let c1_3 = phi_d.powi(2);
+    let c1_0 = phi_d.powi(2);
+    let c1_1 = phi_dd * c_phi;
+    let c1_2 = phi_dd * s_phi;
+    let c1_3 = g + z_dd;
     let c1_4 = psi_d.powi(2);
-    let c1_5 = h * (-c1_1 - (c1_3 + c1_4) * c_phi) - x * psi_dd
-        + y * (c1_0 + (-c1_3 - c1_4) * s_phi);
+    let c1_5 = h * (-c1_2 - (c1_0 + c1_4) * c_phi) - x * psi_dd
+        + y * (c1_1 + (-c1_0 - c1_4) * s_phi);
     let c1_6 = x * psi_d;
     let c1_7 = h * s_phi;
     let c1_8 = y * c_phi;
     let c1_9 = psi_dd * (h * c_phi + y * s_phi);
     let l_m_p = l * m_p;
     Vector2::new(
-        ((h * (phi_d.powi(2) * s_phi - c1_0) - y * (phi_d.powi(2) * c_phi + c1_1))
-            * c_theta
-            + (l * delta_d.powi(2) * c_theta + c1_2 * c_delta + c1_5 * c_delta_m_psi
+        ((h * (c1_0 * s_phi - c1_1) - y * (c1_0 * c_phi + c1_2)) * c_theta
+            + (l * delta_d.powi(2) * c_theta + c1_3 * c_delta + c1_5 * c_delta_m_psi
                 + (psi_d * (phi_d * (2.0 * (c1_8 - c1_7)) - c1_6) + c1_9)
                     * s_delta_m_psi) * s_theta) * l_m_p,
-        (c1_2 * s_delta - 2.0 * l * delta_d * theta_d * s_theta + c1_5 * s_delta_m_psi
+        (c1_3 * s_delta - 2.0 * l * delta_d * theta_d * s_theta + c1_5 * s_delta_m_psi
             + (psi_d * (c1_6 + phi_d * (2.0 * (c1_7 - c1_8))) - c1_9) * c_delta_m_psi)
             * c_theta * l_m_p,
     )
@@ -133,7 +133,8 @@ pub fn coriolis(
     let theta = q[0];
     let theta_d = q_d[0];
     let (s_theta, c_theta) = crate::trig::sin_cos(theta);
-    let l2_m_p = l.powi(2) * m_p;
+    let c1_0 = l.powi(2);
+    let l2_m_p = c1_0 * m_p;
     let s_theta_c_theta = s_theta * c_theta;
     let l2_m_p_s_theta_c_theta = l2_m_p * s_theta_c_theta;
     Vector2::new(
@@ -195,20 +196,19 @@ pub fn ship_excitation(
     ]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
-    let c1_0 = phi_dd * c_phi;
-    let c1_1 = phi_dd * s_phi;
-    let c1_2 = phi_d.powi(2);
+    let c1_0 = phi_d.powi(2);
+    let c1_1 = phi_dd * c_phi;
+    let c1_2 = phi_dd * s_phi;
     let c1_3 = psi_d.powi(2);
-    let c1_4 = h * (-c1_1 - (c1_2 + c1_3) * c_phi) - x * psi_dd
-        + y * (c1_0 + (-c1_2 - c1_3) * s_phi);
+    let c1_4 = h * (-c1_2 - (c1_0 + c1_3) * c_phi) - x * psi_dd
+        + y * (c1_1 + (-c1_0 - c1_3) * s_phi);
     let c1_5 = x * psi_d;
     let c1_6 = h * s_phi;
     let c1_7 = y * c_phi;
     let c1_8 = psi_dd * (h * c_phi + y * s_phi);
     let l_m_p = l * m_p;
     Vector2::new(
-        ((h * (phi_d.powi(2) * s_phi - c1_0) - y * (phi_d.powi(2) * c_phi + c1_1))
-            * c_theta
+        ((h * (c1_0 * s_phi - c1_1) - y * (c1_0 * c_phi + c1_2)) * c_theta
             + (z_dd * c_delta + c1_4 * c_delta_m_psi
                 + (psi_d * (phi_d * (2.0 * (c1_7 - c1_6)) - c1_5) + c1_8)
                     * s_delta_m_psi) * s_theta) * l_m_p,
@@ -249,14 +249,15 @@ pub fn mass_matrix_and_bias(
     ]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
-    let l2_m_p = l.powi(2) * m_p;
-    let c1_0 = phi_dd * c_phi;
-    let c1_1 = phi_dd * s_phi;
-    let c1_2 = g + z_dd;
-    let c1_3 = phi_d.powi(2);
+    let m11_0 = l.powi(2);
+    let l2_m_p = m11_0 * m_p;
+    let c1_0 = phi_d.powi(2);
+    let c1_1 = phi_dd * c_phi;
+    let c1_2 = phi_dd * s_phi;
+    let c1_3 = g + z_dd;
     let c1_4 = psi_d.powi(2);
-    let c1_5 = h * (-c1_1 - (c1_3 + c1_4) * c_phi) - x * psi_dd
-        + y * (c1_0 + (-c1_3 - c1_4) * s_phi);
+    let c1_5 = h * (-c1_2 - (c1_0 + c1_4) * c_phi) - x * psi_dd
+        + y * (c1_1 + (-c1_0 - c1_4) * s_phi);
     let c1_6 = x * psi_d;
     let c1_7 = h * s_phi;
     let c1_8 = y * c_phi;
@@ -265,12 +266,11 @@ pub fn mass_matrix_and_bias(
     (
         Matrix2::new(l2_m_p, 0.0, 0.0, c_theta.powi(2) * l2_m_p),
         Vector2::new(
-            ((h * (phi_d.powi(2) * s_phi - c1_0) - y * (phi_d.powi(2) * c_phi + c1_1))
-                * c_theta
-                + (l * delta_d.powi(2) * c_theta + c1_2 * c_delta + c1_5 * c_delta_m_psi
+            ((h * (c1_0 * s_phi - c1_1) - y * (c1_0 * c_phi + c1_2)) * c_theta
+                + (l * delta_d.powi(2) * c_theta + c1_3 * c_delta + c1_5 * c_delta_m_psi
                     + (psi_d * (phi_d * (2.0 * (c1_8 - c1_7)) - c1_6) + c1_9)
                         * s_delta_m_psi) * s_theta) * l_m_p,
-            (c1_2 * s_delta - 2.0 * l * delta_d * theta_d * s_theta
+            (c1_3 * s_delta - 2.0 * l * delta_d * theta_d * s_theta
                 + c1_5 * s_delta_m_psi
                 + (psi_d * (c1_6 + phi_d * (2.0 * (c1_7 - c1_8))) - c1_9)
                     * c_delta_m_psi) * c_theta * l_m_p,
