@@ -143,6 +143,18 @@ const SHIP_NOTE: &str = "The ship moves as prescribed: heave z, roll phi, pitch 
 (eq. 4), with T_n^s = Trans(z) Rot(y, psi) Rot(x, phi) (eq. 5). Inertial frame: x forward, \
 y toward the mother ship along the boom, z up, origin on the mean free surface.";
 
+/// The energies of the trolley at `y` on the boom and the load hanging at (theta, delta):
+/// eq. (10) `T = m_t |v_T|^2 / 2 + m_p |v_L|^2 / 2` and eq. (11) `U = g (m_t z_T + m_p z_L)`,
+/// with the positions of eqs. (6)-(7).
+pub fn energies(s: &Symbols, y: Expr, theta: Expr, delta: Expr) -> (Expr, Expr) {
+    let p_t = trolley_position(s, y); // eq. (6)
+    let p_l = p_t + rope(s.l, theta, delta); // eq. (7)
+    let (v_t, v_l) = (velocity(&p_t), velocity(&p_l));
+    let kinetic = half() * s.m_t * speed_squared(&v_t) + half() * s.m_p * speed_squared(&v_l);
+    let potential = s.m_t * s.g * p_t.z + s.m_p * s.g * p_l.z;
+    (kinetic, potential)
+}
+
 /// The paper's model: trolley free on the boom, q = (y, theta, delta), f = (f_y, 0, 0);
 /// eqs. (6)-(13).
 pub fn crane() -> System {
@@ -151,12 +163,7 @@ pub fn crane() -> System {
     let theta = DynamicSymbol::coordinate("theta");
     let delta = DynamicSymbol::coordinate("delta");
     let f_y = Expr::input("f_y");
-    let p_t = trolley_position(&s, y.q);
-    let p_l = p_t + rope(s.l, theta.q, delta.q);
-    let (v_t, v_l) = (velocity(&p_t), velocity(&p_l));
-    // Eq. (10) and eq. (11).
-    let kinetic = half() * s.m_t * speed_squared(&v_t) + half() * s.m_p * speed_squared(&v_l);
-    let potential = s.m_t * s.g * p_t.z + s.m_p * s.g * p_l.z;
+    let (kinetic, potential) = energies(&s, y.q, theta.q, delta.q);
     System {
         name: "crane".into(),
         doc: format!(
@@ -191,11 +198,7 @@ pub fn crane_held() -> System {
     let y = Expr::parameter("y");
     let theta = DynamicSymbol::coordinate("theta");
     let delta = DynamicSymbol::coordinate("delta");
-    let p_t = trolley_position(&s, y);
-    let p_l = p_t + rope(s.l, theta.q, delta.q);
-    let (v_t, v_l) = (velocity(&p_t), velocity(&p_l));
-    let kinetic = half() * s.m_t * speed_squared(&v_t) + half() * s.m_p * speed_squared(&v_l);
-    let potential = s.m_t * s.g * p_t.z + s.m_p * s.g * p_l.z;
+    let (kinetic, potential) = energies(&s, y, theta.q, delta.q);
     let mut parameters = s.table_1();
     parameters.push(param(y, 0.0, "m", "Held trolley position y along the boom"));
     System {
