@@ -98,6 +98,8 @@ where
             .map_err(perr("chart"))?;
         let mut mesh = chart.configure_mesh();
         mesh.y_desc(panel.y_label.as_str())
+            .y_label_formatter(&|v| tick(*v))
+            .x_label_formatter(&|v| tick(*v))
             .label_style((FONT, 13))
             .axis_desc_style((FONT, 15))
             .light_line_style(RGBColor(235, 235, 235));
@@ -322,6 +324,12 @@ fn nice_ceiling(x: f64) -> f64 {
         }
     }
     10.0 * p
+}
+
+/// A tick label: at most three decimals, no trailing zeros, and no "-0".
+fn tick(x: f64) -> String {
+    let s = trim(x);
+    if s == "-0" { "0".to_string() } else { s }
 }
 
 fn trim(x: f64) -> String {
