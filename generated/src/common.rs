@@ -65,10 +65,10 @@ pub(crate) fn check_finite(values: &[(&'static str, f64)]) -> Result<(), EomErro
         None => Ok(()),
     }
 }
-/// Solve `M x = rhs` by Cholesky. M is rejected as singular when it is not positive
-/// definite or when its smallest Cholesky pivot falls below 1e-12 of its largest: at
-/// theta = +-90 deg a whole row of M vanishes with cos(theta), so each pivot must be
-/// compared with the others, not with its own row.
+/// Solve `M x = rhs` by the square-root-free Cholesky factorization M = L D L^T.
+/// M is rejected as singular when a pivot of D is not positive or falls below 1e-12
+/// of the largest: at theta = +-90 deg a whole row of M vanishes with cos(theta), so
+/// each pivot must be compared with the others, not with its own row.
 pub(crate) fn solve_mass_matrix<N: DimName>(
     m: OMatrix<f64, N, N>,
     rhs: OVector<f64, N>,
@@ -80,13 +80,42 @@ where
     let singular = EomError::SingularMassMatrix {
         model,
     };
-    let chol = m.cholesky().ok_or(singular)?;
-    let l = chol.l_dirty();
-    let pivot = |i: usize| l[(i, i)] * l[(i, i)];
-    let largest = (0..l.nrows()).map(pivot).fold(0.0, f64::max);
-    if (0..l.nrows()).map(pivot).any(|d| d.is_nan() || d <= 1e-12 * largest) {
+    let n = m.nrows();
+    let mut l = m.clone();
+    for j in 0..n {
+        let mut d = m[(j, j)];
+        for k in 0..j {
+            d -= l[(j, k)] * l[(j, k)] * l[(k, k)];
+        }
+        if d.is_nan() || d <= 0.0 {
+            return Err(singular);
+        }
+        l[(j, j)] = d;
+        for i in j + 1..n {
+            let mut v = m[(i, j)];
+            for k in 0..j {
+                v -= l[(i, k)] * l[(j, k)] * l[(k, k)];
+            }
+            l[(i, j)] = v / d;
+        }
+    }
+    let largest = (0..n).map(|i| l[(i, i)]).fold(0.0, f64::max);
+    if (0..n).any(|i| l[(i, i)] <= 1e-12 * largest) {
         return Err(singular);
     }
-    let x = chol.solve(&rhs);
+    let mut x = rhs;
+    for i in 0..n {
+        for k in 0..i {
+            x[i] -= l[(i, k)] * x[k];
+        }
+    }
+    for i in 0..n {
+        x[i] /= l[(i, i)];
+    }
+    for i in (0..n).rev() {
+        for k in i + 1..n {
+            x[i] -= l[(k, i)] * x[k];
+        }
+    }
     if x.iter().all(|v| v.is_finite()) { Ok(x) } else { Err(singular) }
 }
