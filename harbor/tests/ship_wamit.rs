@@ -252,10 +252,8 @@ fn builtin_within_factor_two_of_wamit() {
     check_factor_two(&HEADINGS, &s(t), &s(builtin()));
 }
 
-/// The same at every 15 deg from head to beam sea. Fails for roll at 165 deg (ratio 0.45):
-/// docs/ship-motion.md says why. Run with `--ignored`.
+/// The same at every 15 deg from head to beam sea.
 #[test]
-#[ignore]
 fn builtin_within_factor_two_of_wamit_every_15_deg() {
     let Some(t) = table() else { return };
     check_factor_two(&ORDER_HEADINGS, &sigmas(t), &sigmas(builtin()));
@@ -275,8 +273,34 @@ fn builtin_roll_and_pitch_heading_order_is_wamits() {
     }
 }
 
-/// Heave: the heading order is not WAMIT's yet (docs/ship-motion.md says why: the
-/// excitation in head and oblique seas at 6 to 9 s). Run with `--ignored` to see the pairs.
+/// Heave at the paper's headings (heading, quartering, beam sea): the order of the
+/// sea-state-3 sigmas is WAMIT's (90 > 180 > 45 deg).
+#[test]
+fn builtin_heave_order_at_the_papers_headings_is_wamits() {
+    let Some(t) = table() else { return };
+    let sigma = |rao: &dyn RaoSource| -> Vec<f64> {
+        HEADINGS
+            .iter()
+            .map(|&h| spectral_sigmas(&sea_state_3(), rao, h).to_array()[0])
+            .collect()
+    };
+    let (w, b) = (sigma(t), sigma(builtin()));
+    for i in 0..3 {
+        for j in i + 1..3 {
+            assert_eq!(
+                w[i] > w[j],
+                b[i] > b[j],
+                "heave at {} vs {} deg: WAMIT {w:?}, built-in {b:?}",
+                HEADINGS[i],
+                HEADINGS[j]
+            );
+        }
+    }
+}
+
+/// Heave at every 15 deg: not WAMIT's order yet at 120 deg against 150 and 165 deg
+/// (docs/ship-motion.md says why: the column waterline is not in the interaction model).
+/// Run with `--ignored` to see the pairs.
 #[test]
 #[ignore]
 fn builtin_heave_heading_order_is_wamits() {

@@ -30,6 +30,7 @@
 // Index loops mirror the matrix formulas (J^T D J, Gaussian elimination).
 #![allow(clippy::needless_range_loop)]
 
+use super::interaction::dipole_tensor;
 use super::{Rao3, RaoSource};
 use crate::sea::GRAVITY;
 use num_complex::Complex64;
@@ -50,6 +51,8 @@ const PONTOON_Y: (f64, f64) = (22.0, 40.0);
 const PONTOON_Z: (f64, f64) = (-21.0, -11.0);
 const COLUMN_RADIUS: f64 = 8.8;
 const COLUMN_SPACING: f64 = 62.0;
+/// Pontoon cells (slices of 1 m, 6 cells each) per interacting element.
+const SLICES_PER_ELEMENT: usize = 5;
 
 /// A volume cell: centroid, volume and added-mass coefficients (relative to rho dV) along
 /// x, y, z.
@@ -131,6 +134,13 @@ pub struct BuiltinVessel {
     /// Radiation damping tabulated on `damping_omega`.
     damping_omega: Vec<f64>,
     damping: Vec<[[f64; 6]; 6]>,
+    /// Interaction tables on `inter_omega`: excitation on headings 0, 5, .., 180 deg,
+    /// added mass and the radiation damping of the interacting parts.
+    inter_omega: Vec<f64>,
+    inter_x: Vec<Vec<[Complex64; 6]>>,
+    inter_a: Vec<[[f64; 6]; 6]>,
+    inter_b: Vec<[[f64; 6]; 6]>,
+    inter_low: Option<std::sync::Arc<LowFrequency>>,
 }
 
 /// Hydrostatic and inertial summary of the built-in vessel.
@@ -175,16 +185,13 @@ impl BuiltinVessel {
             * std::f64::consts::PI
             * (0.5 * height).powi(2)
             / (width * height);
-        // Vertically, the free surface above works at wave frequencies (well above the heave
-        // natural frequency) like a plane where the potential vanishes: its image, of opposite
-        // sign at twice the depth h of the pontoon axis, lowers the 2-D added mass by the
-        // factor 1 - a^2 / (2 h^2) to first order (a the half width).
-        let h_axis = -0.5 * (PONTOON_Z.0 + PONTOON_Z.1);
+        // Vertically the unbounded-fluid coefficient: the free surface's effect on it comes
+        // from the interaction kernel (see `interaction`), which holds the surface's image and
+        // its waves, not from a correction factor here.
         let ca_z = rectangle_added_mass_coefficient(half_w, 0.5 * height)
             * std::f64::consts::PI
             * half_w.powi(2)
-            / (width * height)
-            * (1.0 - half_w * half_w / (2.0 * h_axis * h_axis));
+            / (width * height);
         let d_equiv = (4.0 * width * height / std::f64::consts::PI).sqrt();
         let ca_x = spheroid_k1(PONTOON_LENGTH / d_equiv);
         let nx = 115;
@@ -215,6 +222,7 @@ impl BuiltinVessel {
                 }
             }
         }
+        let n_pontoon_cells = cells.len();
         // Columns: polar cells, 3 rings x 16 sectors, 4 Gauss points in depth.
         let (nr, nt) = (3, 16);
         let gl4: [(f64, f64); 4] = [
@@ -309,7 +317,13 @@ impl BuiltinVessel {
             volume,
             damping_omega: Vec::new(),
             damping: Vec::new(),
+            inter_omega: Vec::new(),
+            inter_x: Vec::new(),
+            inter_a: Vec::new(),
+            inter_b: Vec::new(),
+            inter_low: None,
         };
+        v.interaction_tables(n_pontoon_cells);
         // Damping table: log-spaced frequencies from 0.02 to 8 rad/s.
         let n = 120;
         let (w0, w1) = (0.02f64.ln(), 8.0f64.ln());
@@ -352,6 +366,10 @@ impl BuiltinVessel {
             f[2] += fz;
             f[3] += fz * p.y;
             f[4] -= fz * p.x;
+        }
+        let dx = self.interaction_excitation(omega, heading_deg);
+        for i in 0..6 {
+            f[i] += dx[i];
         }
         f
     }
@@ -407,11 +425,12 @@ impl BuiltinVessel {
         }
         let x = self.excitation(omega, heading_deg);
         let b = self.damping(omega);
+        let da = self.interaction_added_mass(omega);
         let mut z = [[Complex64::new(0.0, 0.0); 6]; 6];
         for p in 0..6 {
             for q in 0..6 {
                 z[p][q] = Complex64::new(
-                    -omega * omega * self.mass_plus_added[p][q] + self.restoring[p][q],
+                    -omega * omega * (self.mass_plus_added[p][q] + da[p][q]) + self.restoring[p][q],
                     omega * b[p][q],
                 );
             }
@@ -446,6 +465,290 @@ impl BuiltinVessel {
             natural_periods: [period(2), period(3), period(4)],
         }
     }
+}
+
+/// Interacting element: a group of pontoon cells.
+#[derive(Clone, Debug)]
+struct Element {
+    r: [f64; 3],
+    m: [f64; 3],
+    cells: std::ops::Range<usize>,
+    /// Which dipole components the element carries.
+    mask: [f64; 3],
+}
+
+const INTER_HEADINGS: usize = 37;
+
+/// The interaction response at one wavenumber: P = rho M T (I - M T)^{-1}, so that the
+/// extra force on the elements is i w P b for the dipole right-hand side b = M (u - v)
+/// summed over the cells of each element.
+type Response = nalgebra::DMatrix<Complex64>;
+
+impl BuiltinVessel {
+    fn elements(&self, n_pontoon_cells: usize) -> Vec<Element> {
+        let per = 6 * SLICES_PER_ELEMENT;
+        (0..n_pontoon_cells / per)
+            .map(|e| {
+                let cells = e * per..(e + 1) * per;
+                let mut r = [0.0; 3];
+                let mut m = [0.0; 3];
+                let mut vol = 0.0;
+                for c in &self.cells[cells.clone()] {
+                    vol += c.vol;
+                    for d in 0..3 {
+                        r[d] += c.vol * c.r[d];
+                        m[d] += c.vol * (1.0 + c.ca[d]);
+                    }
+                }
+                Element {
+                    r: r.map(|x| x / vol),
+                    m,
+                    cells,
+                    mask: [1.0; 3],
+                }
+            })
+            .collect()
+    }
+
+    /// P = rho M T (I - M T)^{-1} at wavenumber `k` (k = 0: the rigid-lid limit, where
+    /// G - 1/r is the image 1/r1 alone).
+    fn response(el: &[Element], k: f64) -> Response {
+        let n = el.len();
+        let mut t = Response::zeros(3 * n, 3 * n);
+        for e in 0..n {
+            for f in e..n {
+                let tt = dipole_tensor(k, el[e].r, el[f].r);
+                for a in 0..3 {
+                    for b in 0..3 {
+                        t[(3 * e + a, 3 * f + b)] = tt[a][b];
+                        t[(3 * f + b, 3 * e + a)] = tt[a][b];
+                    }
+                }
+            }
+        }
+        // T is symmetric and M diagonal, so P^T = rho (I - T M)^{-1} T M.
+        let mut tm = t;
+        for e in 0..n {
+            for a in 0..3 {
+                let m = el[e].m[a];
+                for i in 0..3 * n {
+                    tm[(i, 3 * e + a)] *= m;
+                }
+            }
+        }
+        let mut s = -tm.clone();
+        for i in 0..3 * n {
+            s[(i, i)] += Complex64::new(1.0, 0.0);
+        }
+        let x = s
+            .lu()
+            .solve(&(tm * Complex64::new(RHO, 0.0)))
+            .expect("interaction system is regular");
+        x.transpose()
+    }
+
+    /// Dipole right-hand side b = sum over an element's cells of M_cell u for the incident wave
+    /// (frequency `w`, wavenumber `k`, heading `beta_deg`).
+    fn incident_rhs(
+        &self,
+        el: &[Element],
+        w: f64,
+        k: f64,
+        beta_deg: f64,
+    ) -> nalgebra::DVector<Complex64> {
+        let (sb, cb) = beta_deg.to_radians().sin_cos();
+        let mut b = nalgebra::DVector::<Complex64>::zeros(3 * el.len());
+        for (e, ele) in el.iter().enumerate() {
+            for c in &self.cells[ele.cells.clone()] {
+                let [x, y, z] = c.r;
+                // Undisturbed velocity w E (cos b, sin b, i), E = e^{kz - ik(x cos b + y sin b)}.
+                let ee = Complex64::from_polar(w * (k * z).exp(), -k * (x * cb + y * sb));
+                let u = [ee * cb, ee * sb, ee * Complex64::new(0.0, 1.0)];
+                for a in 0..3 {
+                    b[3 * e + a] += u[a] * (c.vol * (1.0 + c.ca[a]) * ele.mask[a]);
+                }
+            }
+        }
+        b
+    }
+
+    /// Right-hand side -M v for the unit motion `mode` at frequency `w`.
+    fn motion_rhs(&self, el: &[Element], w: f64, mode: usize) -> nalgebra::DVector<Complex64> {
+        let mut b = nalgebra::DVector::<Complex64>::zeros(3 * el.len());
+        for (e, ele) in el.iter().enumerate() {
+            for c in &self.cells[ele.cells.clone()] {
+                let j = jacobian(c.r);
+                for a in 0..3 {
+                    // v = i w J e_mode for unit motion.
+                    b[3 * e + a] -=
+                        Complex64::new(0.0, w * j[a][mode] * c.vol * (1.0 + c.ca[a]) * ele.mask[a]);
+                }
+            }
+        }
+        b
+    }
+
+    /// Forces and moments about the origin of the element forces i w P b.
+    fn element_forces(
+        el: &[Element],
+        w: f64,
+        p: &Response,
+        b: &nalgebra::DVector<Complex64>,
+    ) -> [Complex64; 6] {
+        let f = p * b;
+        let mut fo = [Complex64::new(0.0, 0.0); 6];
+        for (e, ele) in el.iter().enumerate() {
+            let fc: [Complex64; 3] = std::array::from_fn(|a| f[3 * e + a] * Complex64::new(0.0, w));
+            let [x, y, z] = ele.r;
+            for a in 0..3 {
+                fo[a] += fc[a];
+            }
+            fo[3] += fc[2] * y - fc[1] * z;
+            fo[4] += fc[0] * z - fc[2] * x;
+            fo[5] += fc[1] * x - fc[0] * y;
+        }
+        fo
+    }
+
+    /// Added mass and damping of the interaction from the response `p` at frequency `w`.
+    fn radiation(&self, el: &[Element], w: f64, p: &Response) -> ([[f64; 6]; 6], [[f64; 6]; 6]) {
+        let mut am = [[0.0; 6]; 6];
+        let mut bm = [[0.0; 6]; 6];
+        for mode in 0..6 {
+            let fo = Self::element_forces(el, w, p, &self.motion_rhs(el, w, mode));
+            for i in 0..6 {
+                // F = (w^2 A - i w B) xi.
+                am[i][mode] = fo[i].re / (w * w);
+                bm[i][mode] = -fo[i].im / w;
+            }
+        }
+        (am, bm)
+    }
+
+    /// Point-dipole interaction of the pontoon elements through G - 1/r: each element's dipole
+    /// is D = M (u - v), M = V (1 + C_a), u the incident velocity plus the field of all
+    /// dipoles (itself included, through its free-surface image and waves); the extra force on
+    /// an element is i w rho M (u - u_incident).
+    fn interaction_tables(&mut self, n_pontoon_cells: usize) {
+        let el = self.elements(n_pontoon_cells);
+        let nw = 48;
+        let (w0, w1) = (0.15f64.ln(), 3.0f64.ln());
+        for iw in 0..nw {
+            let w = (w0 + (w1 - w0) * iw as f64 / (nw - 1) as f64).exp();
+            let k = w * w / GRAVITY;
+            let p = Self::response(&el, k);
+            let forces: Vec<[Complex64; 6]> = (0..INTER_HEADINGS)
+                .map(|h| {
+                    Self::element_forces(&el, w, &p, &self.incident_rhs(&el, w, k, 5.0 * h as f64))
+                })
+                .collect();
+            let (am, bm) = self.radiation(&el, w, &p);
+            self.inter_omega.push(w);
+            self.inter_x.push(forces);
+            self.inter_a.push(am);
+            self.inter_b.push(bm);
+            if iw == 0 {
+                self.inter_low = Some(std::sync::Arc::new(LowFrequency {
+                    p0: Self::response(&el, 0.0),
+                    p1: p,
+                    a0: self.radiation(&el, 1.0, &Self::response(&el, 0.0)).0,
+                    elements: el.clone(),
+                }));
+            }
+        }
+    }
+
+    fn inter_index(&self, omega: f64) -> Option<(usize, f64)> {
+        let ws = &self.inter_omega;
+        if ws.is_empty() {
+            return None;
+        }
+        let last = ws.len() - 1;
+        if omega <= ws[0] {
+            Some((0, 0.0))
+        } else if omega >= ws[last] {
+            Some((last - 1, 1.0))
+        } else {
+            let i = ws.partition_point(|&x| x <= omega) - 1;
+            Some((i, (omega - ws[i]) / (ws[i + 1] - ws[i])))
+        }
+    }
+
+    /// Below the table: the response interpolated linearly in w between the rigid-lid limit
+    /// (w = 0) and the table's first frequency, the same in excitation and added mass.
+    fn low_weight(&self, omega: f64) -> f64 {
+        omega / self.inter_omega[0]
+    }
+
+    /// The interaction part of the excitation.
+    pub fn interaction_excitation(&self, omega: f64, heading_deg: f64) -> [Complex64; 6] {
+        const S: [f64; 6] = [1.0, -1.0, 1.0, -1.0, 1.0, -1.0];
+        let Some((i, t)) = self.inter_index(omega) else {
+            return [Complex64::new(0.0, 0.0); 6];
+        };
+        if omega < self.inter_omega[0] {
+            let low = self.inter_low.as_ref().expect("low-frequency response");
+            let s = self.low_weight(omega);
+            let p = &low.p0 * Complex64::new(1.0 - s, 0.0) + &low.p1 * Complex64::new(s, 0.0);
+            let k = omega * omega / GRAVITY;
+            let b = self.incident_rhs(&low.elements, omega, k, heading_deg);
+            return Self::element_forces(&low.elements, omega, &p, &b);
+        }
+        let mut b = heading_deg.rem_euclid(360.0);
+        let mirror = b > 180.0;
+        if mirror {
+            b = 360.0 - b;
+        }
+        let hb = (b / 5.0).floor().min((INTER_HEADINGS - 2) as f64);
+        let (h, u) = (hb as usize, b / 5.0 - hb);
+        std::array::from_fn(|m| {
+            let x = &self.inter_x;
+            let v = (x[i][h][m] * (1.0 - u) + x[i][h + 1][m] * u) * (1.0 - t)
+                + (x[i + 1][h][m] * (1.0 - u) + x[i + 1][h + 1][m] * u) * t;
+            v * if mirror { S[m] } else { 1.0 }
+        })
+    }
+
+    /// Frequency-dependent added mass of the interaction (below the table, between the
+    /// rigid-lid limit and the first value; above it, held at the last value).
+    pub fn interaction_added_mass(&self, omega: f64) -> [[f64; 6]; 6] {
+        if let Some(low) = &self.inter_low
+            && omega < self.inter_omega[0]
+        {
+            let s = self.low_weight(omega);
+            let a1 = &self.inter_a[0];
+            return std::array::from_fn(|p| {
+                std::array::from_fn(|q| low.a0[p][q] * (1.0 - s) + a1[p][q] * s)
+            });
+        }
+        self.inter_table(&self.inter_a, omega)
+    }
+
+    /// Radiation damping of the interacting pontoons alone, from the radiation solution (a
+    /// check on the Haskind damping of their excitation).
+    pub fn interaction_damping(&self, omega: f64) -> [[f64; 6]; 6] {
+        self.inter_table(&self.inter_b, omega)
+    }
+
+    fn inter_table(&self, tab: &[[[f64; 6]; 6]], omega: f64) -> [[f64; 6]; 6] {
+        let Some((i, t)) = self.inter_index(omega) else {
+            return [[0.0; 6]; 6];
+        };
+        std::array::from_fn(|p| {
+            std::array::from_fn(|q| tab[i][p][q] * (1.0 - t) + tab[i + 1][p][q] * t)
+        })
+    }
+}
+
+/// The interaction below the table's lowest frequency.
+#[derive(Debug)]
+struct LowFrequency {
+    /// Rigid-lid response (w = 0) and the response at the table's first frequency.
+    p0: Response,
+    p1: Response,
+    /// Rigid-lid added mass.
+    a0: [[f64; 6]; 6],
+    elements: Vec<Element>,
 }
 
 impl RaoSource for BuiltinVessel {
@@ -516,4 +819,50 @@ fn solve6(mut a: [[Complex64; 6]; 6], mut b: [Complex64; 6]) -> [Complex64; 6] {
         x[row] = s / a[row][row];
     }
     x
+}
+
+#[cfg(test)]
+mod interaction_check {
+    use super::*;
+
+    /// Haskind on the pontoons alone: B from the radiation solution against the far-field
+    /// integral of their excitation.
+    #[test]
+    fn pontoon_haskind() {
+        let v = BuiltinVessel::new();
+        let npc = v
+            .cells
+            .iter()
+            .filter(|c| c.r[2] < PONTOON_Z.1 - 1e-9)
+            .count();
+        for per in [
+            5.5, 6.0, 6.5, 7.0, 7.5, 8.0, 9.0, 10.0, 12.0, 15.0, 30.0, 100.0,
+        ] {
+            let w = 2.0 * std::f64::consts::PI / per;
+            let k = w * w / GRAVITY;
+            let nb = 72;
+            let mut b = 0.0;
+            for m in 0..nb {
+                let beta = 360.0 * m as f64 / nb as f64;
+                let (sb, cb) = beta.to_radians().sin_cos();
+                let mut x3 = v.interaction_excitation(w, beta)[2];
+                for c in &v.cells[..npc] {
+                    let [x, y, z] = c.r;
+                    let e = Complex64::from_polar((k * z).exp(), -k * (x * cb + y * sb));
+                    x3 += e * (-w * w * RHO * c.vol * (1.0 + c.ca[2]));
+                }
+                b += x3.norm_sqr();
+            }
+            b *= w * k / (4.0 * std::f64::consts::PI * RHO * GRAVITY * GRAVITY)
+                * (2.0 * std::f64::consts::PI / nb as f64);
+            let a = v.interaction_added_mass(w)[2][2] + v.added_mass()[2][2];
+            println!(
+                "T {per}: B33 radiation {:.4e} Haskind {:.4e}; A33 {:.4e} total B33 {:.4e}",
+                v.interaction_damping(w)[2][2],
+                b,
+                a,
+                v.damping(w)[2][2]
+            );
+        }
+    }
 }

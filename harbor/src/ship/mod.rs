@@ -9,6 +9,7 @@
 //! |H| zeta_i sin(w_i t + theta_i + arg H): the phase maps across unchanged.
 
 pub mod builtin;
+pub mod interaction;
 pub mod motion;
 pub mod rao;
 pub mod stats;
