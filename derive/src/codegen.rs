@@ -478,7 +478,7 @@ pub fn emit_system(sys: &System, eom: &EquationsOfMotion) -> Module {
         ));
     }
 
-    let tokens = module_tokens(&ctx, eom, &fns, has_inputs);
+    let tokens = module_tokens(&ctx, &fns, has_inputs);
     let mut source = String::from(HEADER);
     source.push_str(&format_file(tokens).expect("module is valid Rust"));
     let stats = fns
@@ -509,12 +509,7 @@ fn function_lines(source: &str, name: &str) -> usize {
     n
 }
 
-fn module_tokens(
-    ctx: &Ctx<'_>,
-    eom: &EquationsOfMotion,
-    fns: &[Function],
-    has_inputs: bool,
-) -> TokenStream {
+fn module_tokens(ctx: &Ctx<'_>, fns: &[Function], has_inputs: bool) -> TokenStream {
     let sys = ctx.sys;
     let n = ctx.n;
     let (vt, _) = types(n);
@@ -601,7 +596,6 @@ fn module_tokens(
             quote! { -c },
         )
     };
-    let _ = eom;
     let qlist = coord_names.join(", ");
     let accel_doc = format!(
         " The accelerations q'' = ({qlist})'' solving `M q'' = f - c`.\n\n \

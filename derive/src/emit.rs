@@ -285,18 +285,18 @@ fn lower_forms(outputs: &[Output], use_compact: bool, opts: Lowering) -> Body {
     }
     combos.sort_by(|a, b| a.1.cmp(&b.1));
     // Trig atoms of symbols, grouped per angle.
-    let mut angles: BTreeMap<String, (Expr, bool, bool)> = BTreeMap::new();
+    let mut angles: BTreeMap<String, (bool, bool)> = BTreeMap::new();
     for &e in order.iter().chain(&combo_nodes) {
         match &*e.node() {
             Node::Sym(_) if !symbols.contains(&e) => symbols.push(e),
             Node::Sin(a) | Node::Cos(a) if a.as_symbol().is_some() => {
                 let id = a.as_symbol().expect("symbol").ident();
-                let entry = angles.entry(id.clone()).or_insert((*a, false, false));
+                let entry = angles.entry(id.clone()).or_insert((false, false));
                 if matches!(&*e.node(), Node::Sin(_)) {
-                    entry.1 = true;
+                    entry.0 = true;
                     names.names.insert(e, format!("s_{id}"));
                 } else {
-                    entry.2 = true;
+                    entry.1 = true;
                     names.names.insert(e, format!("c_{id}"));
                 }
             }
@@ -325,11 +325,11 @@ fn lower_forms(outputs: &[Output], use_compact: bool, opts: Lowering) -> Body {
                 .collect();
             let sins: Vec<TokenStream> = angles
                 .iter()
-                .map(|(id, (_, s, _))| pick(*s, format!("s_{id}")))
+                .map(|(id, (s, _))| pick(*s, format!("s_{id}")))
                 .collect();
             let coss: Vec<TokenStream> = angles
                 .iter()
-                .map(|(id, (_, _, c))| pick(*c, format!("c_{id}")))
+                .map(|(id, (_, c))| pick(*c, format!("c_{id}")))
                 .collect();
             lets.push(
                 quote! { let ([#(#sins),*], [#(#coss),*]) = #path::sin_cos_n([#(#args),*]); },
@@ -339,7 +339,7 @@ fn lower_forms(outputs: &[Output], use_compact: bool, opts: Lowering) -> Body {
         Some(path) => {
             // One angle: the same kernel, so every function rounds its sines alike.
             let path: syn::Path = syn::parse_str(path).expect("kernel path is a Rust path");
-            for (id, (_, s, c)) in &angles {
+            for (id, (s, c)) in &angles {
                 let a = format_ident!("{}", id);
                 let side = |used: bool, name: String| {
                     if used {
@@ -355,7 +355,7 @@ fn lower_forms(outputs: &[Output], use_compact: bool, opts: Lowering) -> Body {
             }
         }
         None => {
-            for (id, (_, s, c)) in &angles {
+            for (id, (s, c)) in &angles {
                 let a = format_ident!("{}", id);
                 let (sn, cn) = (format_ident!("s_{}", id), format_ident!("c_{}", id));
                 match (s, c) {

@@ -7,7 +7,7 @@
 
 use std::cmp::Ordering;
 
-use crate::expr::{Expr, Node};
+use crate::expr::Expr;
 use crate::rational::Rational;
 
 type Term = (Vec<(Expr, i32)>, Rational);
@@ -75,10 +75,9 @@ fn build(mut terms: Vec<Term>) -> Expr {
             best = Some((b, n));
         }
     }
-    let Some((base, count)) = best.filter(|&(_, n)| n >= 2) else {
+    let Some((base, _)) = best.filter(|&(_, n)| n >= 2) else {
         return Expr::sum_of(terms.iter().map(|(f, c)| (product(f), *c)));
     };
-    let _ = count;
     let (mut with, mut without) = (Vec::new(), Vec::new());
     for (f, c) in terms {
         if let Some(i) = f.iter().position(|(fb, x)| *fb == base && *x > 0) {
@@ -106,12 +105,9 @@ fn nest(base: Expr, inner: Expr) -> Expr {
     if inner.is_one() {
         return base;
     }
-    // A scaled sum `c (a + b)` keeps its coefficient outside: c * (base * (a + b)).
+    // A scaled inner form `c t` keeps its coefficient outside: c * (base * t).
     let (t, c) = inner.split_coeff();
-    match &*t.node() {
-        Node::Add(_) => Expr::sum_of([(Expr::product_of([(base, 1), (t, 1)]), c)]),
-        _ => Expr::sum_of([(Expr::product_of([(base, 1), (t, 1)]), c)]),
-    }
+    Expr::sum_of([(Expr::product_of([(base, 1), (t, 1)]), c)])
 }
 
 fn common_coefficient(terms: &[Term]) -> Rational {
