@@ -146,6 +146,23 @@ fn signature(ctx: &Ctx<'_>, args: Args, body: &Body) -> TokenStream {
     quote! { #(#out),* }
 }
 
+/// The argument names of a signature `a: &A, b: &B`, as `a, b`.
+fn call_args(sig: &TokenStream) -> TokenStream {
+    let parser = syn::punctuated::Punctuated::<syn::FnArg, syn::Token![,]>::parse_terminated;
+    let args = syn::parse::Parser::parse2(parser, sig.clone()).expect("signature parses");
+    let names: Vec<TokenStream> = args
+        .iter()
+        .map(|a| match a {
+            syn::FnArg::Typed(t) => {
+                let pat = &t.pat;
+                quote! { #pat }
+            }
+            syn::FnArg::Receiver(_) => unreachable!("generated functions take no self"),
+        })
+        .collect();
+    quote! { #(#names),* }
+}
+
 fn unpack(ctx: &Ctx<'_>, body: &Body) -> Vec<TokenStream> {
     body.symbols
         .iter()
@@ -173,7 +190,7 @@ fn function(
     let body = lower(
         outputs,
         Lowering {
-            trig_kernel: Some("crate::trig"),
+            trig_kernel: Some("lanes"),
             ..Lowering::default()
         },
     );
@@ -224,12 +241,49 @@ fn function(
             quote! { #[doc = #l] }
         })
         .collect();
-    let tokens = quote! {
-        #(#doc_lines)*
-        pub fn #fname(#sig) -> #ret_ty {
-            #(#unpack)*
-            #(#lets)*
-            #value
+    let tokens = if body.ops.trig == 0 {
+        quote! {
+            #(#doc_lines)*
+            pub fn #fname(#sig) -> #ret_ty {
+                #(#unpack)*
+                #(#lets)*
+                #value
+            }
+        }
+    } else {
+        // The equations once, generic over the lanes of the sines and cosines; the public
+        // function runs them with AVX2 where the CPU has it (same bits, see trig.rs).
+        let fname_in = format_ident!("{}_in", name);
+        let fname_avx2 = format_ident!("{}_avx2", name);
+        let args = call_args(&sig);
+        let avx2_doc = format!(
+            " [`{name}`] compiled with AVX2 enabled: calling it is sound because an `Avx2` \
+             token exists only when the CPU has AVX2."
+        );
+        quote! {
+            #(#doc_lines)*
+            pub fn #fname(#sig) -> #ret_ty {
+                #[cfg(target_arch = "x86_64")]
+                if let Some(lanes) = crate::trig::Avx2::detect() {
+                    // SAFETY: an `Avx2` exists only when the CPU has AVX2.
+                    return unsafe { #fname_avx2(lanes, #args) };
+                }
+                #fname_in(crate::trig::Baseline, #args)
+            }
+
+            #[doc = #avx2_doc]
+            #[cfg(target_arch = "x86_64")]
+            #[target_feature(enable = "avx2")]
+            fn #fname_avx2(lanes: crate::trig::Avx2, #sig) -> #ret_ty {
+                #fname_in(lanes, #args)
+            }
+
+            #[inline(always)]
+            fn #fname_in<L: crate::trig::Lanes>(lanes: L, #sig) -> #ret_ty {
+                #(#unpack)*
+                #(#lets)*
+                #value
+            }
         }
     };
     Function {
@@ -495,9 +549,15 @@ pub fn emit_system(sys: &System, eom: &EquationsOfMotion) -> Module {
     }
 }
 
-/// Lines of a formatted top-level function, from `pub fn` to its closing brace.
+/// Lines of a formatted top-level function, from `fn` to its closing brace: the body
+/// `<name>_in` where the function dispatches on the CPU's lanes, else `pub fn <name>`.
 fn function_lines(source: &str, name: &str) -> usize {
-    let start = format!("pub fn {name}(");
+    let body = format!("fn {name}_in<");
+    let start = if source.lines().any(|l| l.starts_with(&body)) {
+        body
+    } else {
+        format!("pub fn {name}(")
+    };
     let mut lines = source.lines().skip_while(|l| !l.starts_with(&start));
     let mut n = 0;
     for l in lines.by_ref() {
@@ -654,8 +714,9 @@ pub fn emit_trig() -> String {
     let tokens = quote! {
         //! Sines and cosines for the generated equations: a Cody-Waite reduction and minimax
         //! polynomials, within 1 ulp of `f64::sin_cos` (which it falls back to for |x| >= 1e5,
-        //! NaN and infinities), written so that [`sin_cos_n`] evaluates all angles of a
-        //! function in vector lanes. The same items are tested in the generator's crate.
+        //! NaN and infinities), evaluating all angles of a function in vector lanes: SSE2
+        //! pairs ([`Baseline`]) or, where the CPU has it, AVX2 quadruples ([`Avx2`]), with the
+        //! same bits in every lane. The same items are tested in the generator's crate.
         #![allow(dead_code)] // `sin_cos` (one angle) is part of the kernel but may be unused.
         #items
     };

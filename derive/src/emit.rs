@@ -140,9 +140,9 @@ pub struct Lowering {
     pub compact: bool,
     /// Factor each output with the greedy Horner scheme before CSE.
     pub factor: bool,
-    /// The module path of the emitted [`crate::sin_cos_n`] kernel (`crate::trig`): with it, the
-    /// sines and cosines of all angles come from one vectorizable call; without it, from
-    /// `f64::sin_cos` per angle.
+    /// The name of a value implementing the emitted kernel's [`crate::Lanes`] (`lanes`):
+    /// with it, the sines and cosines of all angles come from one call in vector lanes,
+    /// `lanes.sin_cos_n([..])`; without it, from `f64::sin_cos` per angle.
     pub trig_kernel: Option<&'static str>,
 }
 
@@ -305,9 +305,9 @@ fn lower_forms(outputs: &[Output], use_compact: bool, opts: Lowering) -> Body {
     }
     symbols.sort_by(|a, b| a.structural_cmp(*b));
     match opts.trig_kernel {
-        Some(path) if angles.len() >= 2 => {
-            // One call for every angle: `let ([s_a, s_b], [c_a, c_b]) = path::sin_cos_n([a, b]);`
-            let path: syn::Path = syn::parse_str(path).expect("kernel path is a Rust path");
+        Some(lanes) if angles.len() >= 2 => {
+            // One call for every angle: `let ([s_a, s_b], [c_a, c_b]) = lanes.sin_cos_n([a, b]);`
+            let lanes = format_ident!("{}", lanes);
             let pick = |used: bool, name: String| {
                 if used {
                     let id = format_ident!("{}", name);
@@ -332,13 +332,13 @@ fn lower_forms(outputs: &[Output], use_compact: bool, opts: Lowering) -> Body {
                 .map(|(id, (_, c))| pick(*c, format!("c_{id}")))
                 .collect();
             lets.push(
-                quote! { let ([#(#sins),*], [#(#coss),*]) = #path::sin_cos_n([#(#args),*]); },
+                quote! { let ([#(#sins),*], [#(#coss),*]) = #lanes.sin_cos_n([#(#args),*]); },
             );
             ops.trig += 2 * angles.len();
         }
-        Some(path) => {
+        Some(lanes) => {
             // One angle: the same kernel, so every function rounds its sines alike.
-            let path: syn::Path = syn::parse_str(path).expect("kernel path is a Rust path");
+            let lanes = format_ident!("{}", lanes);
             for (id, (s, c)) in &angles {
                 let a = format_ident!("{}", id);
                 let side = |used: bool, name: String| {
@@ -350,7 +350,7 @@ fn lower_forms(outputs: &[Output], use_compact: bool, opts: Lowering) -> Body {
                     }
                 };
                 let (sn, cn) = (side(*s, format!("s_{id}")), side(*c, format!("c_{id}")));
-                lets.push(quote! { let (#sn, #cn) = #path::sin_cos(#a); });
+                lets.push(quote! { let (#sn, #cn) = #lanes.sin_cos(#a); });
                 ops.trig += 2;
             }
         }

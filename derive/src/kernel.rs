@@ -29,8 +29,20 @@
 //!    to first order: `sin(h + lo) = sin h + lo cos h`, `cos(h + lo) = cos h - lo sin h`;
 //!    `1 - r^2/2` is evaluated with its rounding error added back.
 //! 4. Quadrant: swap sin and cos when k is odd and flip signs by k mod 4 with bit masks,
-//!    then give sin the sign of x. No branch depends on the data, so [`sin_cos_n`] runs
-//!    two lanes at once on baseline x86-64 (SSE2) and sin is exactly odd, cos exactly even.
+//!    then give sin the sign of x, so sin is exactly odd and cos exactly even. No branch
+//!    depends on the data.
+//!
+//! # Lanes
+//!
+//! The method is written once, generic over a lane type (`f64`, two doubles in SSE2, four
+//! in AVX2), so every lane performs the same IEEE operations in the same order as the
+//! scalar form and rounds alike, bit for bit; nothing is fused into multiply-adds. The
+//! generated functions are generic over [`Lanes`]: [`Baseline`] (SSE2 pairs, on every
+//! x86-64 CPU; scalar elsewhere) or [`Avx2`], whose token exists only when the CPU has AVX2
+//! and which the generated code uses inside functions compiled with AVX2 enabled. Results
+//! therefore do not depend on the CPU; only the speed does (derive/tests/kernel.rs,
+//! tests/tests/lanes.rs). The lanes are written with `std::arch` intrinsics rather than left
+//! to the auto-vectorizer, which vectorized one pair of angles and serialized the other.
 //!
 //! Outside the bound, and for NaN and infinities, the result is `f64::sin_cos` itself.
 //! The error against `f64::sin`/`f64::cos` is at most 1 ulp (derive/tests/kernel.rs).
@@ -81,46 +93,90 @@ kernel! {
         -1.1358363305680447e-11,
     ];
 
+    /// The arithmetic the kernel needs, on one double (`f64`) or on vector lanes of
+    /// doubles. [`sin_cos_reduced`] is written once against it, so every lane of every
+    /// width performs the same IEEE operations in the same order as the scalar form and
+    /// rounds alike, bit for bit. The bit operations act on the doubles' bit patterns.
+    trait Lane:
+        Copy
+        + std::ops::Add<Output = Self>
+        + std::ops::Sub<Output = Self>
+        + std::ops::Mul<Output = Self>
+    {
+        fn splat(v: f64) -> Self;
+        fn and(self, other: Self) -> Self;
+        fn xor(self, other: Self) -> Self;
+        /// All ones where the low bit is set, zero elsewhere: `0 - (bits & 1)`.
+        fn low_bit_mask(self) -> Self;
+        fn shl_62(self) -> Self;
+        fn shl_63(self) -> Self;
+    }
+
+    impl Lane for f64 {
+        #[inline(always)]
+        fn splat(v: f64) -> Self {
+            v
+        }
+        #[inline(always)]
+        fn and(self, other: Self) -> Self {
+            f64::from_bits(self.to_bits() & other.to_bits())
+        }
+        #[inline(always)]
+        fn xor(self, other: Self) -> Self {
+            f64::from_bits(self.to_bits() ^ other.to_bits())
+        }
+        #[inline(always)]
+        fn low_bit_mask(self) -> Self {
+            f64::from_bits(0u64.wrapping_sub(self.to_bits() & 1))
+        }
+        #[inline(always)]
+        fn shl_62(self) -> Self {
+            f64::from_bits(self.to_bits() << 62)
+        }
+        #[inline(always)]
+        fn shl_63(self) -> Self {
+            f64::from_bits(self.to_bits() << 63)
+        }
+    }
+
     /// sin and cos of x for |x| < 1e5; branch-free. Larger x gives finite garbage and NaN
     /// or infinite x gives NaN: callers check the bound.
     #[inline(always)]
-    fn sin_cos_reduced(x: f64) -> (f64, f64) {
-        const SIGN: u64 = 1 << 63;
+    fn sin_cos_reduced<V: Lane>(x: V) -> (V, V) {
         let (s, c) = (SIN_COS_S, SIN_COS_C);
-        let a = x.abs();
+        let k1 = V::splat;
+        let sign = k1(-0.0);
+        let a = x.and(k1(f64::from_bits(!(-0.0f64).to_bits())));
         // k = round(a 2/pi); the low bits of t are k mod 4.
-        let t = a * std::f64::consts::FRAC_2_PI + SIN_COS_ROUND;
-        let quadrant = t.to_bits();
-        let k = t - SIN_COS_ROUND;
+        let t = a * k1(std::f64::consts::FRAC_2_PI) + k1(SIN_COS_ROUND);
+        let k = t - k1(SIN_COS_ROUND);
         // r = a - k pi/2 as h + lo. a - k P1 and k P2 are exact; the subtraction of k P2
         // is an error-free sum (Dekker's Fast2Sum: u is a multiple of 2^-53, a coarser
-        // grid than that of |v| < 2^-22), its error joins -k P3 in the tail.
-        let u = a - k * SIN_COS_PIO2_1;
-        let v = -(k * SIN_COS_PIO2_2);
-        let h = u + v;
-        let lo = ((u - h) + v) - k * SIN_COS_PIO2_3;
+        // grid than that of |k P2| < 2^-22), its error joins -k P3 in the tail.
+        let u = a - k * k1(SIN_COS_PIO2_1);
+        let v = k * k1(SIN_COS_PIO2_2);
+        let h = u - v;
+        let lo = ((u - h) - v) - k * k1(SIN_COS_PIO2_3);
         // The polynomials on |h| <= 0.786 (Estrin's scheme: a short dependency chain), with
         // the tail to first order; 1 - z/2 has its rounding error added back.
         let z = h * h;
         let z2 = z * z;
         let z4 = z2 * z2;
-        let half_z = 0.5 * z;
-        let w = 1.0 - half_z;
-        let ps = ((s[0] + z * s[1]) + z2 * (s[2] + z * s[3])) + z4 * (s[4] + z * s[5]);
-        let pc = ((c[0] + z * c[1]) + z2 * (c[2] + z * c[3])) + z4 * (c[4] + z * c[5]);
+        let half_z = k1(0.5) * z;
+        let w = k1(1.0) - half_z;
+        let pair = |p: f64, q: f64| k1(p) + z * k1(q);
+        let ps = (pair(s[0], s[1]) + z2 * pair(s[2], s[3])) + z4 * pair(s[4], s[5]);
+        let pc = (pair(c[0], c[1]) + z2 * pair(c[2], c[3])) + z4 * pair(c[4], c[5]);
         let sin_r = h + ((z * h) * ps + lo * w);
-        let cos_r = w + (z2 * pc + (((1.0 - w) - half_z) - h * lo));
-        // Quadrant: odd k swaps sin and cos; sin is negated for k mod 4 in {2, 3}, cos for
-        // {1, 2}; sin takes the sign of x.
-        let (sb, cb) = (sin_r.to_bits(), cos_r.to_bits());
-        let swap = (sb ^ cb) & 0u64.wrapping_sub(quadrant & 1);
-        let (sin_bits, cos_bits) = (sb ^ swap, cb ^ swap);
-        let sin_sign = ((quadrant << 62) ^ x.to_bits()) & SIGN;
-        let cos_sign = (quadrant.wrapping_add(1) << 62) & SIGN;
-        (
-            f64::from_bits(sin_bits ^ sin_sign),
-            f64::from_bits(cos_bits ^ cos_sign),
-        )
+        let cos_r = w + (z2 * pc + (((k1(1.0) - w) - half_z) - h * lo));
+        // Quadrant k mod 4: odd k swaps sin and cos; sin is negated for k mod 4 in {2, 3}
+        // (bit 1 of k), cos for {1, 2} (bit 1 xor bit 0); sin takes the sign of x, so it is
+        // exactly odd and cos exactly even.
+        let swap = sin_r.xor(cos_r).and(t.low_bit_mask());
+        let bit1 = t.shl_62();
+        let sin_sign = bit1.xor(x).and(sign);
+        let cos_sign = bit1.xor(t.shl_63()).and(sign);
+        (sin_r.xor(swap).xor(sin_sign), cos_r.xor(swap).xor(cos_sign))
     }
 
     /// `(sin x, cos x)`, within 1 ulp of `f64::sin` and `f64::cos`; exactly `f64::sin_cos`
@@ -134,35 +190,284 @@ kernel! {
         }
     }
 
-    /// [`sin_cos`] of N angles: `(sines, cosines)`. The lanes are computed without branches
-    /// (two at a time with SSE2); lanes out of the reduced range are then redone by
-    /// `f64::sin_cos`.
-    // Always inlined: called from every generated function, LLVM would otherwise keep one
-    // out-of-line copy and pass the lanes through memory (measured 55 ns instead of 32 ns
-    // for M + c).
+    /// [`sin_cos`] of N angles, `(sines, cosines)`, in the lanes of [`Baseline`]: two at
+    /// a time with SSE2 on x86-64, one at a time elsewhere.
     #[inline(always)]
     pub fn sin_cos_n<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
-        let mut sin = [0.0; N];
-        let mut cos = [0.0; N];
-        let mut in_range = true;
-        for i in 0..N {
-            (sin[i], cos[i]) = sin_cos_reduced(x[i]);
-            in_range &= x[i].abs() < SIN_COS_REDUCED_BELOW;
-        }
-        if !in_range {
-            sin_cos_out_of_range(&x, &mut sin, &mut cos);
-        }
-        (sin, cos)
+        Baseline.sin_cos_n(x)
     }
 
-    /// The lanes of [`sin_cos_n`] that the reduction does not cover.
+    /// How a generated function computes its sines and cosines. Every implementation gives
+    /// in each lane the bits of [`sin_cos`], so a function's results do not depend on the
+    /// lanes it ran in; they differ only in speed.
+    pub trait Lanes: Copy {
+        /// [`sin_cos`] of one angle.
+        #[inline(always)]
+        fn sin_cos(self, x: f64) -> (f64, f64) {
+            sin_cos(x)
+        }
+
+        /// [`sin_cos`] of N angles: `(sines, cosines)`.
+        fn sin_cos_n<const N: usize>(self, x: [f64; N]) -> ([f64; N], [f64; N]);
+    }
+
+    /// The lanes every machine has: SSE2 (two doubles) on x86-64, scalar elsewhere.
+    #[derive(Clone, Copy, Debug)]
+    pub struct Baseline;
+
+    impl Lanes for Baseline {
+        #[inline(always)]
+        fn sin_cos_n<const N: usize>(self, x: [f64; N]) -> ([f64; N], [f64; N]) {
+            let mut sin = [0.0; N];
+            let mut cos = [0.0; N];
+            let mut i = 0;
+            #[cfg(target_arch = "x86_64")]
+            {
+                while i + 2 <= N {
+                    let (s, c) = sin_cos_reduced(x86::F64x2::new([x[i], x[i + 1]]));
+                    [sin[i], sin[i + 1]] = s.to_array();
+                    [cos[i], cos[i + 1]] = c.to_array();
+                    i += 2;
+                }
+            }
+            while i < N {
+                (sin[i], cos[i]) = sin_cos_reduced(x[i]);
+                i += 1;
+            }
+            sin_cos_out_of_range(&x, &mut sin, &mut cos);
+            (sin, cos)
+        }
+    }
+
+    /// Four doubles at a time with AVX2. A value exists only when the CPU has AVX2
+    /// ([`Avx2::detect`]), which is what makes its use sound.
+    #[cfg(target_arch = "x86_64")]
+    #[derive(Clone, Copy, Debug)]
+    pub struct Avx2(());
+
+    #[cfg(target_arch = "x86_64")]
+    impl Avx2 {
+        /// `Some` when the CPU has AVX2, unless the environment variable
+        /// `HARBOR_EOM_BASELINE` is set (to anything), which keeps every function in the
+        /// [`Baseline`] lanes. Decided once per process.
+        #[inline]
+        pub fn detect() -> Option<Avx2> {
+            use std::sync::atomic::{AtomicU8, Ordering};
+            // 0: not decided yet, 1: baseline, 2: AVX2.
+            static CHOICE: AtomicU8 = AtomicU8::new(0);
+            let mut choice = CHOICE.load(Ordering::Relaxed);
+            if choice == 0 {
+                let avx2 = std::env::var_os("HARBOR_EOM_BASELINE").is_none()
+                    && std::is_x86_feature_detected!("avx2");
+                choice = if avx2 { 2 } else { 1 };
+                CHOICE.store(choice, Ordering::Relaxed);
+            }
+            (choice == 2).then_some(Avx2(()))
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    impl Lanes for Avx2 {
+        #[inline(always)]
+        fn sin_cos_n<const N: usize>(self, x: [f64; N]) -> ([f64; N], [f64; N]) {
+            let mut sin = [0.0; N];
+            let mut cos = [0.0; N];
+            let mut i = 0;
+            while i + 4 <= N {
+                let lanes = [x[i], x[i + 1], x[i + 2], x[i + 3]];
+                let (s, c) = sin_cos_reduced(x86::F64x4::new(self, lanes));
+                [sin[i], sin[i + 1], sin[i + 2], sin[i + 3]] = s.to_array();
+                [cos[i], cos[i + 1], cos[i + 2], cos[i + 3]] = c.to_array();
+                i += 4;
+            }
+            while i + 2 <= N {
+                let (s, c) = sin_cos_reduced(x86::F64x2::new([x[i], x[i + 1]]));
+                [sin[i], sin[i + 1]] = s.to_array();
+                [cos[i], cos[i + 1]] = c.to_array();
+                i += 2;
+            }
+            while i < N {
+                (sin[i], cos[i]) = sin_cos_reduced(x[i]);
+                i += 1;
+            }
+            sin_cos_out_of_range(&x, &mut sin, &mut cos);
+            (sin, cos)
+        }
+    }
+
+    /// Vector lanes on x86-64.
+    #[cfg(target_arch = "x86_64")]
+    mod x86 {
+        use super::{Avx2, Lane};
+        use std::arch::x86_64::*;
+        use std::ops::{Add, Mul, Sub};
+
+        /// Two doubles in an SSE2 register (every x86-64 CPU has SSE2).
+        #[derive(Clone, Copy)]
+        pub struct F64x2(__m128d);
+
+        /// Four doubles in an AVX register, made only from an [`Avx2`] token.
+        #[derive(Clone, Copy)]
+        pub struct F64x4(__m256d);
+
+        // SAFETY (every `unsafe` block of this module): the F64x2 intrinsics need SSE2,
+        // which the x86-64 target always enables; the F64x4 intrinsics need AVX2, and an
+        // F64x4 exists only after an `Avx2` token, which exists only when the CPU has
+        // AVX2. None of them reads or writes memory through a pointer.
+
+        impl F64x2 {
+            #[inline(always)]
+            pub fn new(x: [f64; 2]) -> Self {
+                F64x2(unsafe { _mm_set_pd(x[1], x[0]) })
+            }
+            #[inline(always)]
+            pub fn to_array(self) -> [f64; 2] {
+                unsafe { [_mm_cvtsd_f64(self.0), _mm_cvtsd_f64(_mm_unpackhi_pd(self.0, self.0))] }
+            }
+        }
+
+        impl F64x4 {
+            #[inline(always)]
+            pub fn new(_proof: Avx2, x: [f64; 4]) -> Self {
+                F64x4(unsafe { _mm256_set_pd(x[3], x[2], x[1], x[0]) })
+            }
+            #[inline(always)]
+            pub fn to_array(self) -> [f64; 4] {
+                unsafe {
+                    let lo = _mm256_castpd256_pd128(self.0);
+                    let hi = _mm256_extractf128_pd::<1>(self.0);
+                    [
+                        _mm_cvtsd_f64(lo),
+                        _mm_cvtsd_f64(_mm_unpackhi_pd(lo, lo)),
+                        _mm_cvtsd_f64(hi),
+                        _mm_cvtsd_f64(_mm_unpackhi_pd(hi, hi)),
+                    ]
+                }
+            }
+        }
+
+        impl Add for F64x2 {
+            type Output = Self;
+            #[inline(always)]
+            fn add(self, o: Self) -> Self {
+                F64x2(unsafe { _mm_add_pd(self.0, o.0) })
+            }
+        }
+        impl Sub for F64x2 {
+            type Output = Self;
+            #[inline(always)]
+            fn sub(self, o: Self) -> Self {
+                F64x2(unsafe { _mm_sub_pd(self.0, o.0) })
+            }
+        }
+        impl Mul for F64x2 {
+            type Output = Self;
+            #[inline(always)]
+            fn mul(self, o: Self) -> Self {
+                F64x2(unsafe { _mm_mul_pd(self.0, o.0) })
+            }
+        }
+        impl Lane for F64x2 {
+            #[inline(always)]
+            fn splat(v: f64) -> Self {
+                F64x2(unsafe { _mm_set1_pd(v) })
+            }
+            #[inline(always)]
+            fn and(self, o: Self) -> Self {
+                F64x2(unsafe { _mm_and_pd(self.0, o.0) })
+            }
+            #[inline(always)]
+            fn xor(self, o: Self) -> Self {
+                F64x2(unsafe { _mm_xor_pd(self.0, o.0) })
+            }
+            #[inline(always)]
+            fn low_bit_mask(self) -> Self {
+                unsafe {
+                    let bit = _mm_and_si128(_mm_castpd_si128(self.0), _mm_set1_epi64x(1));
+                    F64x2(_mm_castsi128_pd(_mm_sub_epi64(_mm_setzero_si128(), bit)))
+                }
+            }
+            #[inline(always)]
+            fn shl_62(self) -> Self {
+                F64x2(unsafe { _mm_castsi128_pd(_mm_slli_epi64::<62>(_mm_castpd_si128(self.0))) })
+            }
+            #[inline(always)]
+            fn shl_63(self) -> Self {
+                F64x2(unsafe { _mm_castsi128_pd(_mm_slli_epi64::<63>(_mm_castpd_si128(self.0))) })
+            }
+        }
+
+        impl Add for F64x4 {
+            type Output = Self;
+            #[inline(always)]
+            fn add(self, o: Self) -> Self {
+                F64x4(unsafe { _mm256_add_pd(self.0, o.0) })
+            }
+        }
+        impl Sub for F64x4 {
+            type Output = Self;
+            #[inline(always)]
+            fn sub(self, o: Self) -> Self {
+                F64x4(unsafe { _mm256_sub_pd(self.0, o.0) })
+            }
+        }
+        impl Mul for F64x4 {
+            type Output = Self;
+            #[inline(always)]
+            fn mul(self, o: Self) -> Self {
+                F64x4(unsafe { _mm256_mul_pd(self.0, o.0) })
+            }
+        }
+        impl Lane for F64x4 {
+            #[inline(always)]
+            fn splat(v: f64) -> Self {
+                F64x4(unsafe { _mm256_set1_pd(v) })
+            }
+            #[inline(always)]
+            fn and(self, o: Self) -> Self {
+                F64x4(unsafe { _mm256_and_pd(self.0, o.0) })
+            }
+            #[inline(always)]
+            fn xor(self, o: Self) -> Self {
+                F64x4(unsafe { _mm256_xor_pd(self.0, o.0) })
+            }
+            #[inline(always)]
+            fn low_bit_mask(self) -> Self {
+                unsafe {
+                    let bit = _mm256_and_si256(_mm256_castpd_si256(self.0), _mm256_set1_epi64x(1));
+                    F64x4(_mm256_castsi256_pd(_mm256_sub_epi64(_mm256_setzero_si256(), bit)))
+                }
+            }
+            #[inline(always)]
+            fn shl_62(self) -> Self {
+                let bits = unsafe { _mm256_slli_epi64::<62>(_mm256_castpd_si256(self.0)) };
+                F64x4(unsafe { _mm256_castsi256_pd(bits) })
+            }
+            #[inline(always)]
+            fn shl_63(self) -> Self {
+                let bits = unsafe { _mm256_slli_epi64::<63>(_mm256_castpd_si256(self.0)) };
+                F64x4(unsafe { _mm256_castsi256_pd(bits) })
+            }
+        }
+    }
+
+    /// Redoes with `f64::sin_cos` the lanes that the reduction does not cover (|x| >= 1e5,
+    /// infinities, NaN).
+    #[inline(always)]
+    fn sin_cos_out_of_range<const N: usize>(x: &[f64; N], sin: &mut [f64; N], cos: &mut [f64; N]) {
+        let mut in_range = true;
+        for v in x {
+            in_range &= v.abs() < SIN_COS_REDUCED_BELOW;
+        }
+        if !in_range {
+            sin_cos_std(x, sin, cos);
+        }
+    }
+
+    /// The lanes of [`sin_cos_out_of_range`], off the hot path.
     #[cold]
     #[inline(never)]
-    fn sin_cos_out_of_range<const N: usize>(
-        x: &[f64; N],
-        sin: &mut [f64; N],
-        cos: &mut [f64; N],
-    ) {
+    fn sin_cos_std<const N: usize>(x: &[f64; N], sin: &mut [f64; N], cos: &mut [f64; N]) {
         for ((x, s), c) in x.iter().zip(sin.iter_mut()).zip(cos.iter_mut()) {
             let reduced = x.abs() < SIN_COS_REDUCED_BELOW;
             if !reduced {

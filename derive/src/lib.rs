@@ -31,7 +31,9 @@ pub use codegen::{
 pub use compact::compact;
 pub use emit::{Body, Lowering, OpCount, Output, format_file, lower, tree_ops};
 pub use factor::horner;
-pub use kernel::{sin_cos, sin_cos_n, sin_cos_tokens};
+#[cfg(target_arch = "x86_64")]
+pub use kernel::Avx2;
+pub use kernel::{Baseline, Lanes, sin_cos, sin_cos_n, sin_cos_tokens};
 pub use lagrange::{
     BiasParts, DynamicSymbol, EquationsOfMotion, LagrangesMethod, energy_function, half,
 };

@@ -115,12 +115,13 @@ fn run_emitted(outputs: &[Output], env: &HashMap<String, f64>, opts: Lowering) -
                         let v = interp(init, &env);
                         env.insert(p.ident.to_string(), v);
                     }
-                    syn::Pat::Tuple(t) if matches!(&**init, syn::Expr::Call(c) if matches!(&c.args[0], syn::Expr::Array(_))) =>
+                    syn::Pat::Tuple(t) if matches!(&**init, syn::Expr::MethodCall(c) if matches!(c.args.first(), Some(syn::Expr::Array(_)))) =>
                     {
-                        // let ([s_a, s_b], [c_a, c_b]) = crate::trig::sin_cos_n([a, b]);
-                        let syn::Expr::Call(call) = &**init else {
+                        // let ([s_a, s_b], [c_a, c_b]) = lanes.sin_cos_n([a, b]);
+                        let syn::Expr::MethodCall(call) = &**init else {
                             unreachable!()
                         };
+                        assert_eq!(call.method, "sin_cos_n");
                         let syn::Expr::Array(args) = &call.args[0] else {
                             panic!("array argument")
                         };
@@ -140,11 +141,15 @@ fn run_emitted(outputs: &[Output], env: &HashMap<String, f64>, opts: Lowering) -
                         }
                     }
                     syn::Pat::Tuple(t) => {
-                        // let (s_x, c_x) = x.sin_cos(); or = crate::trig::sin_cos(x), `_` for
-                        // a side that is not used.
+                        // let (s_x, c_x) = x.sin_cos(); or = lanes.sin_cos(x), `_` for a side
+                        // that is not used.
                         let x = match &**init {
-                            syn::Expr::MethodCall(m) => interp(&m.receiver, &env),
-                            syn::Expr::Call(c) => interp(&c.args[0], &env),
+                            syn::Expr::MethodCall(m) if m.method == "sin_cos" => {
+                                match m.args.first() {
+                                    None => interp(&m.receiver, &env),
+                                    Some(a) => interp(a, &env),
+                                }
+                            }
                             _ => panic!("tuple from sin_cos"),
                         };
                         for (k, p) in t.elems.iter().enumerate() {
@@ -327,7 +332,7 @@ proptest! {
             NAMES.iter().zip(x.iter()).map(|(n, v)| (n.to_string(), *v)).collect();
         let (counted, reported) = count_ops(&outputs);
         prop_assert_eq!(counted, reported, "reported operation count differs from the code");
-        let kernel = Lowering { trig_kernel: Some("crate::trig"), ..Lowering::default() };
+        let kernel = Lowering { trig_kernel: Some("lanes"), ..Lowering::default() };
         for opts in [Lowering::default(), kernel] {
             let got = run_emitted(&outputs, &env, opts);
             for (o, g) in outputs.iter().zip(&got) {

@@ -2,7 +2,7 @@
 //!
 //! Run with `--nocapture` to see the largest error of each range.
 
-use derive::{sin_cos, sin_cos_n, sin_cos_tokens};
+use derive::{Lanes, sin_cos, sin_cos_n, sin_cos_tokens};
 use proptest::prelude::*;
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -306,6 +306,7 @@ fn lanes_match_the_scalar_form() {
             -1e7,
             1e5,
             -0.0,
+            0.0,
             5e-324,
             45.553093477052,
         ];
@@ -333,6 +334,58 @@ fn lanes_match_the_scalar_form() {
     check::<5>(&mut rng);
     check::<8>(&mut rng);
     assert_eq!(sin_cos_n::<0>([]), ([], []));
+}
+
+/// The AVX2 lanes (four at a time, then two, then one) give each lane the bits of the
+/// scalar form, like the baseline lanes: a generated function's results do not depend on
+/// the CPU it runs on.
+#[cfg(target_arch = "x86_64")]
+#[test]
+fn avx2_lanes_match_the_scalar_form() {
+    let Some(avx2) = derive::Avx2::detect() else {
+        eprintln!(
+            "NOTE: this CPU has no AVX2 (or HARBOR_EOM_BASELINE is set): the AVX2 lanes are \
+             not checked here"
+        );
+        return;
+    };
+    fn check<const N: usize>(lanes: derive::Avx2, rng: &mut Rng) {
+        let pool = [
+            f64::NAN,
+            f64::NEG_INFINITY,
+            1e5,
+            -1e7,
+            -0.0,
+            0.0,
+            5e-324,
+            -45.553093477052,
+        ];
+        for _ in 0..2_000 {
+            let x: [f64; N] = std::array::from_fn(|_| {
+                if rng.next().is_multiple_of(8) {
+                    pool[(rng.next() % pool.len() as u64) as usize]
+                } else {
+                    rng.uniform(-2000.0, 2000.0)
+                }
+            });
+            let (s, c) = lanes.sin_cos_n(x);
+            for i in 0..N {
+                let (es, ec) = sin_cos(x[i]);
+                assert_eq!(s[i].to_bits(), es.to_bits(), "sin lane {i} of {x:?}");
+                assert_eq!(c[i].to_bits(), ec.to_bits(), "cos lane {i} of {x:?}");
+            }
+        }
+    }
+    let mut rng = Rng(10);
+    check::<1>(avx2, &mut rng);
+    check::<2>(avx2, &mut rng);
+    check::<3>(avx2, &mut rng);
+    check::<4>(avx2, &mut rng);
+    check::<5>(avx2, &mut rng);
+    check::<7>(avx2, &mut rng);
+    check::<8>(avx2, &mut rng);
+    check::<26>(avx2, &mut rng);
+    assert_eq!(avx2.sin_cos_n::<0>([]), ([], []));
 }
 
 /// The emitted tokens are the kernel's items and parse as a file.

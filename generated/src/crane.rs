@@ -57,6 +57,30 @@ pub struct Inputs {
 /// M33 = l^2*m_p*cos(theta)^2
 /// ```
 pub fn mass_matrix(p: &Params, q: &Vector3<f64>, s: &ShipMotion) -> Matrix3<f64> {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(lanes) = crate::trig::Avx2::detect() {
+        return unsafe { mass_matrix_avx2(lanes, p, q, s) };
+    }
+    mass_matrix_in(crate::trig::Baseline, p, q, s)
+}
+/// [`mass_matrix`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn mass_matrix_avx2(
+    lanes: crate::trig::Avx2,
+    p: &Params,
+    q: &Vector3<f64>,
+    s: &ShipMotion,
+) -> Matrix3<f64> {
+    mass_matrix_in(lanes, p, q, s)
+}
+#[inline(always)]
+fn mass_matrix_in<L: crate::trig::Lanes>(
+    lanes: L,
+    p: &Params,
+    q: &Vector3<f64>,
+    s: &ShipMotion,
+) -> Matrix3<f64> {
     let l = p.l;
     let m_p = p.m_p;
     let m_t = p.m_t;
@@ -64,12 +88,8 @@ pub fn mass_matrix(p: &Params, q: &Vector3<f64>, s: &ShipMotion) -> Matrix3<f64>
     let theta = q[1];
     let phi = s.phi;
     let psi = s.psi;
-    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = crate::trig::sin_cos_n([
-        delta,
-        phi,
-        psi,
-        theta,
-    ]);
+    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = lanes
+        .sin_cos_n([delta, phi, psi, theta]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
     let l_m_p = l * m_p;
@@ -102,6 +122,32 @@ pub fn bias(
     q_d: &Vector3<f64>,
     s: &ShipMotion,
 ) -> Vector3<f64> {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(lanes) = crate::trig::Avx2::detect() {
+        return unsafe { bias_avx2(lanes, p, q, q_d, s) };
+    }
+    bias_in(crate::trig::Baseline, p, q, q_d, s)
+}
+/// [`bias`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn bias_avx2(
+    lanes: crate::trig::Avx2,
+    p: &Params,
+    q: &Vector3<f64>,
+    q_d: &Vector3<f64>,
+    s: &ShipMotion,
+) -> Vector3<f64> {
+    bias_in(lanes, p, q, q_d, s)
+}
+#[inline(always)]
+fn bias_in<L: crate::trig::Lanes>(
+    lanes: L,
+    p: &Params,
+    q: &Vector3<f64>,
+    q_d: &Vector3<f64>,
+    s: &ShipMotion,
+) -> Vector3<f64> {
     let g = p.g;
     let h = p.h;
     let l = p.l;
@@ -121,12 +167,8 @@ pub fn bias(
     let psi_d = s.psi_d;
     let psi_dd = s.psi_dd;
     let z_dd = s.z_dd;
-    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = crate::trig::sin_cos_n([
-        delta,
-        phi,
-        psi,
-        theta,
-    ]);
+    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = lanes
+        .sin_cos_n([delta, phi, psi, theta]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
     let c1_0 = h * phi_dd;
@@ -181,6 +223,32 @@ pub fn coriolis(
     q_d: &Vector3<f64>,
     s: &ShipMotion,
 ) -> Vector3<f64> {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(lanes) = crate::trig::Avx2::detect() {
+        return unsafe { coriolis_avx2(lanes, p, q, q_d, s) };
+    }
+    coriolis_in(crate::trig::Baseline, p, q, q_d, s)
+}
+/// [`coriolis`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn coriolis_avx2(
+    lanes: crate::trig::Avx2,
+    p: &Params,
+    q: &Vector3<f64>,
+    q_d: &Vector3<f64>,
+    s: &ShipMotion,
+) -> Vector3<f64> {
+    coriolis_in(lanes, p, q, q_d, s)
+}
+#[inline(always)]
+fn coriolis_in<L: crate::trig::Lanes>(
+    lanes: L,
+    p: &Params,
+    q: &Vector3<f64>,
+    q_d: &Vector3<f64>,
+    s: &ShipMotion,
+) -> Vector3<f64> {
     let l = p.l;
     let m_p = p.m_p;
     let delta = q[2];
@@ -189,12 +257,8 @@ pub fn coriolis(
     let theta_d = q_d[1];
     let phi = s.phi;
     let psi = s.psi;
-    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = crate::trig::sin_cos_n([
-        delta,
-        phi,
-        psi,
-        theta,
-    ]);
+    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = lanes
+        .sin_cos_n([delta, phi, psi, theta]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
     let c1_0 = delta_d.powi(2);
@@ -221,6 +285,30 @@ pub fn coriolis(
 /// c3 = g*l*m_p*sin(delta)*cos(theta)
 /// ```
 pub fn gravity(p: &Params, q: &Vector3<f64>, s: &ShipMotion) -> Vector3<f64> {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(lanes) = crate::trig::Avx2::detect() {
+        return unsafe { gravity_avx2(lanes, p, q, s) };
+    }
+    gravity_in(crate::trig::Baseline, p, q, s)
+}
+/// [`gravity`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn gravity_avx2(
+    lanes: crate::trig::Avx2,
+    p: &Params,
+    q: &Vector3<f64>,
+    s: &ShipMotion,
+) -> Vector3<f64> {
+    gravity_in(lanes, p, q, s)
+}
+#[inline(always)]
+fn gravity_in<L: crate::trig::Lanes>(
+    lanes: L,
+    p: &Params,
+    q: &Vector3<f64>,
+    s: &ShipMotion,
+) -> Vector3<f64> {
     let g = p.g;
     let l = p.l;
     let m_p = p.m_p;
@@ -229,12 +317,8 @@ pub fn gravity(p: &Params, q: &Vector3<f64>, s: &ShipMotion) -> Vector3<f64> {
     let theta = q[1];
     let phi = s.phi;
     let psi = s.psi;
-    let ([s_delta, s_phi, _, s_theta], [c_delta, _, c_psi, c_theta]) = crate::trig::sin_cos_n([
-        delta,
-        phi,
-        psi,
-        theta,
-    ]);
+    let ([s_delta, s_phi, _, s_theta], [c_delta, _, c_psi, c_theta]) = lanes
+        .sin_cos_n([delta, phi, psi, theta]);
     let g_l = g * l;
     let m_p_g_l = m_p * g_l;
     Vector3::new(
@@ -256,6 +340,32 @@ pub fn ship_excitation(
     q_d: &Vector3<f64>,
     s: &ShipMotion,
 ) -> Vector3<f64> {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(lanes) = crate::trig::Avx2::detect() {
+        return unsafe { ship_excitation_avx2(lanes, p, q, q_d, s) };
+    }
+    ship_excitation_in(crate::trig::Baseline, p, q, q_d, s)
+}
+/// [`ship_excitation`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn ship_excitation_avx2(
+    lanes: crate::trig::Avx2,
+    p: &Params,
+    q: &Vector3<f64>,
+    q_d: &Vector3<f64>,
+    s: &ShipMotion,
+) -> Vector3<f64> {
+    ship_excitation_in(lanes, p, q, q_d, s)
+}
+#[inline(always)]
+fn ship_excitation_in<L: crate::trig::Lanes>(
+    lanes: L,
+    p: &Params,
+    q: &Vector3<f64>,
+    q_d: &Vector3<f64>,
+    s: &ShipMotion,
+) -> Vector3<f64> {
     let h = p.h;
     let l = p.l;
     let m_p = p.m_p;
@@ -272,12 +382,8 @@ pub fn ship_excitation(
     let psi_d = s.psi_d;
     let psi_dd = s.psi_dd;
     let z_dd = s.z_dd;
-    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = crate::trig::sin_cos_n([
-        delta,
-        phi,
-        psi,
-        theta,
-    ]);
+    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = lanes
+        .sin_cos_n([delta, phi, psi, theta]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
     let c1_0 = m_p + m_t;
@@ -313,6 +419,32 @@ pub fn mass_matrix_and_bias(
     q_d: &Vector3<f64>,
     s: &ShipMotion,
 ) -> (Matrix3<f64>, Vector3<f64>) {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(lanes) = crate::trig::Avx2::detect() {
+        return unsafe { mass_matrix_and_bias_avx2(lanes, p, q, q_d, s) };
+    }
+    mass_matrix_and_bias_in(crate::trig::Baseline, p, q, q_d, s)
+}
+/// [`mass_matrix_and_bias`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn mass_matrix_and_bias_avx2(
+    lanes: crate::trig::Avx2,
+    p: &Params,
+    q: &Vector3<f64>,
+    q_d: &Vector3<f64>,
+    s: &ShipMotion,
+) -> (Matrix3<f64>, Vector3<f64>) {
+    mass_matrix_and_bias_in(lanes, p, q, q_d, s)
+}
+#[inline(always)]
+fn mass_matrix_and_bias_in<L: crate::trig::Lanes>(
+    lanes: L,
+    p: &Params,
+    q: &Vector3<f64>,
+    q_d: &Vector3<f64>,
+    s: &ShipMotion,
+) -> (Matrix3<f64>, Vector3<f64>) {
     let g = p.g;
     let h = p.h;
     let l = p.l;
@@ -332,12 +464,8 @@ pub fn mass_matrix_and_bias(
     let psi_d = s.psi_d;
     let psi_dd = s.psi_dd;
     let z_dd = s.z_dd;
-    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = crate::trig::sin_cos_n([
-        delta,
-        phi,
-        psi,
-        theta,
-    ]);
+    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = lanes
+        .sin_cos_n([delta, phi, psi, theta]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
     let l_m_p = l * m_p;
@@ -408,6 +536,32 @@ pub fn kinetic_energy(
     q_d: &Vector3<f64>,
     s: &ShipMotion,
 ) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(lanes) = crate::trig::Avx2::detect() {
+        return unsafe { kinetic_energy_avx2(lanes, p, q, q_d, s) };
+    }
+    kinetic_energy_in(crate::trig::Baseline, p, q, q_d, s)
+}
+/// [`kinetic_energy`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn kinetic_energy_avx2(
+    lanes: crate::trig::Avx2,
+    p: &Params,
+    q: &Vector3<f64>,
+    q_d: &Vector3<f64>,
+    s: &ShipMotion,
+) -> f64 {
+    kinetic_energy_in(lanes, p, q, q_d, s)
+}
+#[inline(always)]
+fn kinetic_energy_in<L: crate::trig::Lanes>(
+    lanes: L,
+    p: &Params,
+    q: &Vector3<f64>,
+    q_d: &Vector3<f64>,
+    s: &ShipMotion,
+) -> f64 {
     let h = p.h;
     let l = p.l;
     let m_p = p.m_p;
@@ -424,12 +578,8 @@ pub fn kinetic_energy(
     let psi = s.psi;
     let psi_d = s.psi_d;
     let z_d = s.z_d;
-    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = crate::trig::sin_cos_n([
-        delta,
-        phi,
-        psi,
-        theta,
-    ]);
+    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = lanes
+        .sin_cos_n([delta, phi, psi, theta]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
     let h_c_phi = h * c_phi;
@@ -472,6 +622,30 @@ pub fn kinetic_energy(
 /// U = g*(h*m_p*cos(phi)*cos(psi) + h*m_t*cos(phi)*cos(psi) - l*m_p*cos(delta)*cos(theta) - m_p*x*sin(psi) + m_p*y*sin(phi)*cos(psi) + m_p*z - m_t*x*sin(psi) + m_t*y*sin(phi)*cos(psi) + m_t*z)
 /// ```
 pub fn potential_energy(p: &Params, q: &Vector3<f64>, s: &ShipMotion) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(lanes) = crate::trig::Avx2::detect() {
+        return unsafe { potential_energy_avx2(lanes, p, q, s) };
+    }
+    potential_energy_in(crate::trig::Baseline, p, q, s)
+}
+/// [`potential_energy`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn potential_energy_avx2(
+    lanes: crate::trig::Avx2,
+    p: &Params,
+    q: &Vector3<f64>,
+    s: &ShipMotion,
+) -> f64 {
+    potential_energy_in(lanes, p, q, s)
+}
+#[inline(always)]
+fn potential_energy_in<L: crate::trig::Lanes>(
+    lanes: L,
+    p: &Params,
+    q: &Vector3<f64>,
+    s: &ShipMotion,
+) -> f64 {
     let g = p.g;
     let h = p.h;
     let l = p.l;
@@ -484,12 +658,8 @@ pub fn potential_energy(p: &Params, q: &Vector3<f64>, s: &ShipMotion) -> f64 {
     let phi = s.phi;
     let psi = s.psi;
     let z = s.z;
-    let ([_, s_phi, s_psi, _], [c_delta, c_phi, c_psi, c_theta]) = crate::trig::sin_cos_n([
-        delta,
-        phi,
-        psi,
-        theta,
-    ]);
+    let ([_, s_phi, s_psi, _], [c_delta, c_phi, c_psi, c_theta]) = lanes
+        .sin_cos_n([delta, phi, psi, theta]);
     let u_0 = x * s_psi;
     let u_1 = (h * c_phi + y * s_phi) * c_psi;
     g * (m_p * (z - l * c_delta * c_theta - u_0 + u_1) + m_t * (z - u_0 + u_1))

@@ -48,10 +48,34 @@ impl Default for Params {
 /// M22 = l^2*m_p*cos(theta)^2
 /// ```
 pub fn mass_matrix(p: &Params, q: &Vector2<f64>, _s: &ShipMotion) -> Matrix2<f64> {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(lanes) = crate::trig::Avx2::detect() {
+        return unsafe { mass_matrix_avx2(lanes, p, q, _s) };
+    }
+    mass_matrix_in(crate::trig::Baseline, p, q, _s)
+}
+/// [`mass_matrix`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn mass_matrix_avx2(
+    lanes: crate::trig::Avx2,
+    p: &Params,
+    q: &Vector2<f64>,
+    _s: &ShipMotion,
+) -> Matrix2<f64> {
+    mass_matrix_in(lanes, p, q, _s)
+}
+#[inline(always)]
+fn mass_matrix_in<L: crate::trig::Lanes>(
+    lanes: L,
+    p: &Params,
+    q: &Vector2<f64>,
+    _s: &ShipMotion,
+) -> Matrix2<f64> {
     let l = p.l;
     let m_p = p.m_p;
     let theta = q[0];
-    let (_, c_theta) = crate::trig::sin_cos(theta);
+    let (_, c_theta) = lanes.sin_cos(theta);
     let m11_0 = l.powi(2);
     let l2_m_p = m11_0 * m_p;
     Matrix2::new(l2_m_p, 0.0, 0.0, c_theta.powi(2) * l2_m_p)
@@ -63,6 +87,32 @@ pub fn mass_matrix(p: &Params, q: &Vector2<f64>, _s: &ShipMotion) -> Matrix2<f64
 /// c2 = l*m_p*cos(theta)*(g*sin(delta) + 2*h*phi_d*psi_d*sin(phi)*cos(delta - psi) - h*phi_d^2*sin(delta - psi)*cos(phi) - h*phi_dd*sin(phi)*sin(delta - psi) - h*psi_d^2*sin(delta - psi)*cos(phi) - h*psi_dd*cos(phi)*cos(delta - psi) - 2*l*delta_d*theta_d*sin(theta) + x*psi_d^2*cos(delta - psi) - x*psi_dd*sin(delta - psi) - 2*y*phi_d*psi_d*cos(phi)*cos(delta - psi) - y*phi_d^2*sin(phi)*sin(delta - psi) + y*phi_dd*sin(delta - psi)*cos(phi) - y*psi_d^2*sin(phi)*sin(delta - psi) - y*psi_dd*sin(phi)*cos(delta - psi) + z_dd*sin(delta))
 /// ```
 pub fn bias(
+    p: &Params,
+    q: &Vector2<f64>,
+    q_d: &Vector2<f64>,
+    s: &ShipMotion,
+) -> Vector2<f64> {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(lanes) = crate::trig::Avx2::detect() {
+        return unsafe { bias_avx2(lanes, p, q, q_d, s) };
+    }
+    bias_in(crate::trig::Baseline, p, q, q_d, s)
+}
+/// [`bias`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn bias_avx2(
+    lanes: crate::trig::Avx2,
+    p: &Params,
+    q: &Vector2<f64>,
+    q_d: &Vector2<f64>,
+    s: &ShipMotion,
+) -> Vector2<f64> {
+    bias_in(lanes, p, q, q_d, s)
+}
+#[inline(always)]
+fn bias_in<L: crate::trig::Lanes>(
+    lanes: L,
     p: &Params,
     q: &Vector2<f64>,
     q_d: &Vector2<f64>,
@@ -85,12 +135,8 @@ pub fn bias(
     let psi_d = s.psi_d;
     let psi_dd = s.psi_dd;
     let z_dd = s.z_dd;
-    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = crate::trig::sin_cos_n([
-        delta,
-        phi,
-        psi,
-        theta,
-    ]);
+    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = lanes
+        .sin_cos_n([delta, phi, psi, theta]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
     let c1_0 = phi_d.powi(2);
@@ -127,12 +173,38 @@ pub fn coriolis(
     q_d: &Vector2<f64>,
     _s: &ShipMotion,
 ) -> Vector2<f64> {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(lanes) = crate::trig::Avx2::detect() {
+        return unsafe { coriolis_avx2(lanes, p, q, q_d, _s) };
+    }
+    coriolis_in(crate::trig::Baseline, p, q, q_d, _s)
+}
+/// [`coriolis`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn coriolis_avx2(
+    lanes: crate::trig::Avx2,
+    p: &Params,
+    q: &Vector2<f64>,
+    q_d: &Vector2<f64>,
+    _s: &ShipMotion,
+) -> Vector2<f64> {
+    coriolis_in(lanes, p, q, q_d, _s)
+}
+#[inline(always)]
+fn coriolis_in<L: crate::trig::Lanes>(
+    lanes: L,
+    p: &Params,
+    q: &Vector2<f64>,
+    q_d: &Vector2<f64>,
+    _s: &ShipMotion,
+) -> Vector2<f64> {
     let l = p.l;
     let m_p = p.m_p;
     let delta_d = q_d[1];
     let theta = q[0];
     let theta_d = q_d[0];
-    let (s_theta, c_theta) = crate::trig::sin_cos(theta);
+    let (s_theta, c_theta) = lanes.sin_cos(theta);
     let c1_0 = l.powi(2);
     let l2_m_p = c1_0 * m_p;
     let s_theta_c_theta = s_theta * c_theta;
@@ -149,15 +221,36 @@ pub fn coriolis(
 /// c2 = g*l*m_p*sin(delta)*cos(theta)
 /// ```
 pub fn gravity(p: &Params, q: &Vector2<f64>, _s: &ShipMotion) -> Vector2<f64> {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(lanes) = crate::trig::Avx2::detect() {
+        return unsafe { gravity_avx2(lanes, p, q, _s) };
+    }
+    gravity_in(crate::trig::Baseline, p, q, _s)
+}
+/// [`gravity`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn gravity_avx2(
+    lanes: crate::trig::Avx2,
+    p: &Params,
+    q: &Vector2<f64>,
+    _s: &ShipMotion,
+) -> Vector2<f64> {
+    gravity_in(lanes, p, q, _s)
+}
+#[inline(always)]
+fn gravity_in<L: crate::trig::Lanes>(
+    lanes: L,
+    p: &Params,
+    q: &Vector2<f64>,
+    _s: &ShipMotion,
+) -> Vector2<f64> {
     let g = p.g;
     let l = p.l;
     let m_p = p.m_p;
     let delta = q[1];
     let theta = q[0];
-    let ([s_delta, s_theta], [c_delta, c_theta]) = crate::trig::sin_cos_n([
-        delta,
-        theta,
-    ]);
+    let ([s_delta, s_theta], [c_delta, c_theta]) = lanes.sin_cos_n([delta, theta]);
     let g_l = g * l;
     let m_p_g_l = m_p * g_l;
     Vector2::new(s_theta * c_delta * m_p_g_l, s_delta * c_theta * m_p_g_l)
@@ -169,6 +262,32 @@ pub fn gravity(p: &Params, q: &Vector2<f64>, _s: &ShipMotion) -> Vector2<f64> {
 /// c2 = l*m_p*cos(theta)*(2*h*phi_d*psi_d*sin(phi)*cos(delta - psi) - h*phi_d^2*sin(delta - psi)*cos(phi) - h*phi_dd*sin(phi)*sin(delta - psi) - h*psi_d^2*sin(delta - psi)*cos(phi) - h*psi_dd*cos(phi)*cos(delta - psi) + x*psi_d^2*cos(delta - psi) - x*psi_dd*sin(delta - psi) - 2*y*phi_d*psi_d*cos(phi)*cos(delta - psi) - y*phi_d^2*sin(phi)*sin(delta - psi) + y*phi_dd*sin(delta - psi)*cos(phi) - y*psi_d^2*sin(phi)*sin(delta - psi) - y*psi_dd*sin(phi)*cos(delta - psi) + z_dd*sin(delta))
 /// ```
 pub fn ship_excitation(
+    p: &Params,
+    q: &Vector2<f64>,
+    _q_d: &Vector2<f64>,
+    s: &ShipMotion,
+) -> Vector2<f64> {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(lanes) = crate::trig::Avx2::detect() {
+        return unsafe { ship_excitation_avx2(lanes, p, q, _q_d, s) };
+    }
+    ship_excitation_in(crate::trig::Baseline, p, q, _q_d, s)
+}
+/// [`ship_excitation`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn ship_excitation_avx2(
+    lanes: crate::trig::Avx2,
+    p: &Params,
+    q: &Vector2<f64>,
+    _q_d: &Vector2<f64>,
+    s: &ShipMotion,
+) -> Vector2<f64> {
+    ship_excitation_in(lanes, p, q, _q_d, s)
+}
+#[inline(always)]
+fn ship_excitation_in<L: crate::trig::Lanes>(
+    lanes: L,
     p: &Params,
     q: &Vector2<f64>,
     _q_d: &Vector2<f64>,
@@ -188,12 +307,8 @@ pub fn ship_excitation(
     let psi_d = s.psi_d;
     let psi_dd = s.psi_dd;
     let z_dd = s.z_dd;
-    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = crate::trig::sin_cos_n([
-        delta,
-        phi,
-        psi,
-        theta,
-    ]);
+    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = lanes
+        .sin_cos_n([delta, phi, psi, theta]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
     let c1_0 = phi_d.powi(2);
@@ -224,6 +339,32 @@ pub fn mass_matrix_and_bias(
     q_d: &Vector2<f64>,
     s: &ShipMotion,
 ) -> (Matrix2<f64>, Vector2<f64>) {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(lanes) = crate::trig::Avx2::detect() {
+        return unsafe { mass_matrix_and_bias_avx2(lanes, p, q, q_d, s) };
+    }
+    mass_matrix_and_bias_in(crate::trig::Baseline, p, q, q_d, s)
+}
+/// [`mass_matrix_and_bias`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn mass_matrix_and_bias_avx2(
+    lanes: crate::trig::Avx2,
+    p: &Params,
+    q: &Vector2<f64>,
+    q_d: &Vector2<f64>,
+    s: &ShipMotion,
+) -> (Matrix2<f64>, Vector2<f64>) {
+    mass_matrix_and_bias_in(lanes, p, q, q_d, s)
+}
+#[inline(always)]
+fn mass_matrix_and_bias_in<L: crate::trig::Lanes>(
+    lanes: L,
+    p: &Params,
+    q: &Vector2<f64>,
+    q_d: &Vector2<f64>,
+    s: &ShipMotion,
+) -> (Matrix2<f64>, Vector2<f64>) {
     let g = p.g;
     let h = p.h;
     let l = p.l;
@@ -241,12 +382,8 @@ pub fn mass_matrix_and_bias(
     let psi_d = s.psi_d;
     let psi_dd = s.psi_dd;
     let z_dd = s.z_dd;
-    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = crate::trig::sin_cos_n([
-        delta,
-        phi,
-        psi,
-        theta,
-    ]);
+    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = lanes
+        .sin_cos_n([delta, phi, psi, theta]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
     let m11_0 = l.powi(2);
@@ -288,6 +425,32 @@ pub fn kinetic_energy(
     q_d: &Vector2<f64>,
     s: &ShipMotion,
 ) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(lanes) = crate::trig::Avx2::detect() {
+        return unsafe { kinetic_energy_avx2(lanes, p, q, q_d, s) };
+    }
+    kinetic_energy_in(crate::trig::Baseline, p, q, q_d, s)
+}
+/// [`kinetic_energy`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn kinetic_energy_avx2(
+    lanes: crate::trig::Avx2,
+    p: &Params,
+    q: &Vector2<f64>,
+    q_d: &Vector2<f64>,
+    s: &ShipMotion,
+) -> f64 {
+    kinetic_energy_in(lanes, p, q, q_d, s)
+}
+#[inline(always)]
+fn kinetic_energy_in<L: crate::trig::Lanes>(
+    lanes: L,
+    p: &Params,
+    q: &Vector2<f64>,
+    q_d: &Vector2<f64>,
+    s: &ShipMotion,
+) -> f64 {
     let h = p.h;
     let l = p.l;
     let m_p = p.m_p;
@@ -303,12 +466,8 @@ pub fn kinetic_energy(
     let psi = s.psi;
     let psi_d = s.psi_d;
     let z_d = s.z_d;
-    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = crate::trig::sin_cos_n([
-        delta,
-        phi,
-        psi,
-        theta,
-    ]);
+    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = lanes
+        .sin_cos_n([delta, phi, psi, theta]);
     let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
     let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
     let t_0 = y * c_phi - h * s_phi;
@@ -347,6 +506,30 @@ pub fn kinetic_energy(
 /// U = g*(h*m_p*cos(phi)*cos(psi) + h*m_t*cos(phi)*cos(psi) - l*m_p*cos(delta)*cos(theta) - m_p*x*sin(psi) + m_p*y*sin(phi)*cos(psi) + m_p*z - m_t*x*sin(psi) + m_t*y*sin(phi)*cos(psi) + m_t*z)
 /// ```
 pub fn potential_energy(p: &Params, q: &Vector2<f64>, s: &ShipMotion) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(lanes) = crate::trig::Avx2::detect() {
+        return unsafe { potential_energy_avx2(lanes, p, q, s) };
+    }
+    potential_energy_in(crate::trig::Baseline, p, q, s)
+}
+/// [`potential_energy`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn potential_energy_avx2(
+    lanes: crate::trig::Avx2,
+    p: &Params,
+    q: &Vector2<f64>,
+    s: &ShipMotion,
+) -> f64 {
+    potential_energy_in(lanes, p, q, s)
+}
+#[inline(always)]
+fn potential_energy_in<L: crate::trig::Lanes>(
+    lanes: L,
+    p: &Params,
+    q: &Vector2<f64>,
+    s: &ShipMotion,
+) -> f64 {
     let g = p.g;
     let h = p.h;
     let l = p.l;
@@ -359,12 +542,8 @@ pub fn potential_energy(p: &Params, q: &Vector2<f64>, s: &ShipMotion) -> f64 {
     let phi = s.phi;
     let psi = s.psi;
     let z = s.z;
-    let ([_, s_phi, s_psi, _], [c_delta, c_phi, c_psi, c_theta]) = crate::trig::sin_cos_n([
-        delta,
-        phi,
-        psi,
-        theta,
-    ]);
+    let ([_, s_phi, s_psi, _], [c_delta, c_phi, c_psi, c_theta]) = lanes
+        .sin_cos_n([delta, phi, psi, theta]);
     let u_0 = x * s_psi;
     let u_1 = (h * c_phi + y * s_phi) * c_psi;
     g * (m_p * (z - l * c_delta * c_theta - u_0 + u_1) + m_t * (z - u_0 + u_1))
