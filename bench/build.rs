@@ -3,6 +3,7 @@
 //! * If the CasADi peer's C code exists (`peer/out/crane_casadi.c`, written by
 //!   `peer/setup.sh`), compile it at -O3 and set `cfg(peer_casadi)`. Otherwise build
 //!   without it: the binaries then say that the peer is missing and how to produce it.
+//!   On x86-64 also compile a renamed copy at -O3 -mavx2 and set `cfg(peer_casadi_avx2)`.
 //! * If the generated crane module exists (`generated/src/crane.rs`, written by
 //!   `cargo xtask regen`), set `cfg(harbor_crane)`, so that the CasADi side can be built
 //!   and checked alone before the generated code is there.
@@ -11,6 +12,7 @@ use std::path::Path;
 
 fn main() {
     println!("cargo::rustc-check-cfg=cfg(peer_casadi)");
+    println!("cargo::rustc-check-cfg=cfg(peer_casadi_avx2)");
     println!("cargo::rustc-check-cfg=cfg(harbor_crane)");
 
     let manifest = std::env::var("CARGO_MANIFEST_DIR").expect("CARGO_MANIFEST_DIR is set by cargo");
@@ -31,6 +33,24 @@ fn main() {
             .warnings(false)
             .compile("crane_casadi");
         println!("cargo::rustc-cfg=peer_casadi");
+        // The same C for AVX2, as our generated code runs where the CPU has it: a copy with
+        // the exported names prefixed `crane_casadi_avx2`, compiled at -O3 -mavx2 (no
+        // -mfma, so that gcc contracts nothing into fused multiply-adds, as neither side
+        // does at baseline).
+        if std::env::var("CARGO_CFG_TARGET_ARCH").as_deref() == Ok("x86_64") {
+            let text = std::fs::read_to_string(&peer_c).expect("peer C is readable");
+            let out = Path::new(&std::env::var("OUT_DIR").expect("OUT_DIR is set by cargo"))
+                .join("crane_casadi_avx2.c");
+            std::fs::write(&out, text.replace("crane_casadi", "crane_casadi_avx2"))
+                .expect("OUT_DIR is writable");
+            cc::Build::new()
+                .file(&out)
+                .opt_level(3)
+                .flag("-mavx2")
+                .warnings(false)
+                .compile("crane_casadi_avx2");
+            println!("cargo::rustc-cfg=peer_casadi_avx2");
+        }
     }
     // No warning when the peer is absent (the usual case on CI): the binaries say it.
 

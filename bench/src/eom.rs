@@ -116,7 +116,17 @@ fn check_peer(samples: &[Sample], plain: &mut Casadi, cse: &mut Casadi) -> bool 
     }
     let a = closed_m.report(0..9, TOL);
     let b = closed_g.report(9..12, TOL);
-    let c = variants.report(0..12, TOL) & heave.report(0..12, TOL);
+    let mut c = variants.report(0..12, TOL) & heave.report(0..12, TOL);
+    for variant in [Variant::PlainAvx2, Variant::CseAvx2] {
+        if let Some(mut f) = Casadi::new(variant) {
+            let label = format!("crane_casadi vs {} (-mavx2)", variant.name());
+            let mut same = Agreement::new(label);
+            for (i, x) in samples.iter().enumerate() {
+                same.add(i, &casadi_eval(plain, x), &casadi_eval(&mut f, x));
+            }
+            c &= same.report(0..12, TOL);
+        }
+    }
     // Central differences: truncation and rounding allow about 1e-8 here.
     let d = power_worst.0 <= FD_TOL;
     println!(
@@ -163,6 +173,15 @@ const OURS_M: &str = "ours: mass_matrix alone";
 const OURS_C: &str = "ours: bias alone";
 const CAS_PLAIN: &str = "casadi C: crane_casadi (M + c)";
 const CAS_CSE: &str = "casadi C: crane_casadi_cse (M + c)";
+const CAS_PLAIN_AVX2: &str = "casadi C -mavx2: crane_casadi (M + c)";
+const CAS_CSE_AVX2: &str = "casadi C -mavx2: crane_casadi_cse (M + c)";
+/// Every timed CasADi variant of M + c; the target is judged against the fastest.
+const CASADI: [(&str, Variant); 4] = [
+    (CAS_PLAIN, Variant::Plain),
+    (CAS_CSE, Variant::Cse),
+    (CAS_PLAIN_AVX2, Variant::PlainAvx2),
+    (CAS_CSE_AVX2, Variant::CseAvx2),
+];
 const TRIG_FLOOR: &str = "reference: sin_cos of theta, delta, phi, psi";
 const CAS_ACC: &str = "casadi C (cse) M + c, then LU solve (nalgebra)";
 
@@ -205,7 +224,7 @@ pub fn run(opt: Options) -> Result<(), String> {
     let mut contenders: Vec<Contender<'_>> = Vec::new();
     add_ours(&mut contenders, &samples);
     // Each timed CasADi contender owns its function object and work arrays.
-    for (name, variant) in [(CAS_PLAIN, Variant::Plain), (CAS_CSE, Variant::Cse)] {
+    for (name, variant) in CASADI {
         if let Some(mut f) = Casadi::new(variant) {
             let xs = samples.clone();
             contenders.push(Contender::new(name, xs.len(), move || {
@@ -275,20 +294,20 @@ fn print_ratios(stats: &[Stats]) {
     println!("ratios CasADi / ours: median of per-round ratios (> 1 means ours is faster):");
     for o in &ours {
         let mut worst: Option<f64> = None;
-        for name in [CAS_PLAIN, CAS_CSE] {
+        for (name, _) in CASADI {
             if let Some(p) = find(stats, name) {
                 let r = timing::paired_ratio(p, o);
                 worst = Some(worst.map_or(r, |b: f64| b.min(r)));
                 let (rmed, rmin) = (p.median() / o.median(), p.min() / o.min());
                 println!(
-                    "  {name:<36} / {:<28}: {r:5.2}x (of medians {rmed:.2}x, of minima {rmin:.2}x)",
+                    "  {name:<42} / {:<28}: {r:5.2}x (of medians {rmed:.2}x, of minima {rmin:.2}x)",
                     o.name
                 );
             }
         }
         if let Some(b) = worst {
             println!(
-                "  target (3x against the faster CasADi variant) for {}: {:.2}x, {}",
+                "  target (3x against the fastest CasADi variant) for {}: {:.2}x, {}",
                 o.name,
                 b,
                 if b >= 3.0 { "met" } else { "NOT met" }

@@ -14,15 +14,26 @@ pub enum Variant {
     Plain,
     /// With CasADi's `cse` option.
     Cse,
+    /// `Plain` compiled with -mavx2 (x86-64 with AVX2 only).
+    PlainAvx2,
+    /// `Cse` compiled with -mavx2 (x86-64 with AVX2 only).
+    CseAvx2,
 }
 
 impl Variant {
-    pub const ALL: [Variant; 2] = [Variant::Plain, Variant::Cse];
+    pub const ALL: [Variant; 4] = [
+        Variant::Plain,
+        Variant::Cse,
+        Variant::PlainAvx2,
+        Variant::CseAvx2,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
             Variant::Plain => "crane_casadi",
             Variant::Cse => "crane_casadi_cse",
+            Variant::PlainAvx2 => "crane_casadi_avx2",
+            Variant::CseAvx2 => "crane_casadi_avx2_cse",
         }
     }
 }
@@ -77,6 +88,37 @@ mod ffi {
             sz_w: *mut CasadiInt,
         ) -> std::ffi::c_int;
     }
+
+    // The -mavx2 copy (see build.rs): the same functions under a prefixed name.
+    #[cfg(peer_casadi_avx2)]
+    unsafe extern "C" {
+        pub fn crane_casadi_avx2(
+            arg: *const *const f64,
+            res: *const *mut f64,
+            iw: *mut CasadiInt,
+            w: *mut f64,
+            mem: std::ffi::c_int,
+        ) -> std::ffi::c_int;
+        pub fn crane_casadi_avx2_work(
+            sz_arg: *mut CasadiInt,
+            sz_res: *mut CasadiInt,
+            sz_iw: *mut CasadiInt,
+            sz_w: *mut CasadiInt,
+        ) -> std::ffi::c_int;
+        pub fn crane_casadi_avx2_cse(
+            arg: *const *const f64,
+            res: *const *mut f64,
+            iw: *mut CasadiInt,
+            w: *mut f64,
+            mem: std::ffi::c_int,
+        ) -> std::ffi::c_int;
+        pub fn crane_casadi_avx2_cse_work(
+            sz_arg: *mut CasadiInt,
+            sz_res: *mut CasadiInt,
+            sz_iw: *mut CasadiInt,
+            sz_w: *mut CasadiInt,
+        ) -> std::ffi::c_int;
+    }
 }
 
 /// One CasADi function with its work arrays, allocated once.
@@ -91,11 +133,13 @@ pub struct Casadi {
 
 #[cfg(peer_casadi)]
 impl Casadi {
-    /// The function with its work arrays; None when the peer is not compiled in.
+    /// The function with its work arrays; None when the peer is not compiled in, or for
+    /// the AVX2 copy when it is not built or the CPU lacks AVX2.
     pub fn new(variant: Variant) -> Option<Self> {
         let (eval, work): (ffi::EvalFn, ffi::WorkFn) = match variant {
             Variant::Plain => (ffi::crane_casadi, ffi::crane_casadi_work),
             Variant::Cse => (ffi::crane_casadi_cse, ffi::crane_casadi_cse_work),
+            Variant::PlainAvx2 | Variant::CseAvx2 => avx2(variant)?,
         };
         let (mut n_arg, mut n_res, mut n_iw, mut n_w) = (0, 0, 0, 0);
         // SAFETY: the work query only writes the four sizes.
@@ -135,6 +179,20 @@ impl Casadi {
         };
         debug_assert_eq!(rc, 0);
     }
+}
+
+/// The entry points of the -mavx2 copy, where it is built and the CPU can run it.
+#[cfg(peer_casadi)]
+fn avx2(variant: Variant) -> Option<(ffi::EvalFn, ffi::WorkFn)> {
+    #[cfg(peer_casadi_avx2)]
+    if std::is_x86_feature_detected!("avx2") {
+        return Some(match variant {
+            Variant::PlainAvx2 => (ffi::crane_casadi_avx2, ffi::crane_casadi_avx2_work),
+            _ => (ffi::crane_casadi_avx2_cse, ffi::crane_casadi_avx2_cse_work),
+        });
+    }
+    let _ = variant;
+    None
 }
 
 /// Stand-in when the peer is not compiled in: `new` gives None.
