@@ -168,3 +168,48 @@ fn heading_order_of_roll_and_pitch() {
     assert!(b.roll_deg > q.roll_deg && q.roll_deg > h.roll_deg);
     assert!(h.pitch_deg > q.pitch_deg && q.pitch_deg > b.pitch_deg);
 }
+
+/// Haskind: the radiation damping of the panel solution and the one from the far field of its
+/// excitation, B_jj = w k / (4 pi rho g^2) * integral over the headings of |X_j|^2, agree for
+/// heave, roll and pitch (two independent routes through the same potentials).
+#[test]
+fn damping_agrees_with_haskind() {
+    let v = vessel();
+    let (rho, g) = (1025.0, 9.81);
+    let mut rows = Vec::new();
+    for per in [
+        5.0, 5.5, 6.0, 6.5, 7.0, 7.5, 8.0, 9.0, 10.0, 11.0, 12.0, 15.0,
+    ] {
+        let w = 2.0 * std::f64::consts::PI / per;
+        let k = w * w / g;
+        let nb = 72;
+        let mut b = [0.0; 6];
+        for m in 0..nb {
+            let x = v.excitation(w, 360.0 * m as f64 / nb as f64);
+            for j in 0..6 {
+                b[j] += x[j].norm_sqr();
+            }
+        }
+        let f = w * k / (4.0 * std::f64::consts::PI * rho * g * g)
+            * (2.0 * std::f64::consts::PI / nb as f64);
+        let rad = v.damping(w);
+        for j in 2..5 {
+            rows.push((per, j, rad[j][j], f * b[j]));
+        }
+    }
+    // Within 10 % of the mode's largest damping over these periods.
+    for j in 2..5 {
+        let big = rows
+            .iter()
+            .filter(|r| r.1 == j)
+            .map(|r| r.2)
+            .fold(0.0, f64::max);
+        for &(per, _, r, h) in rows.iter().filter(|r| r.1 == j) {
+            println!("T {per} mode {j}: radiation {r:.4e} Haskind {h:.4e}");
+            assert!(
+                (r - h).abs() < 0.1 * big,
+                "T {per} mode {j}: {r:.4e} vs {h:.4e}"
+            );
+        }
+    }
+}

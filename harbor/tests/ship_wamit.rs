@@ -52,6 +52,7 @@ fn comparison_table() {
     let Some(t) = table() else { return };
     let v = builtin();
     println!("{:?}", v.hydrostatics());
+    println!("{} panels", v.panel_count());
     let a = v.added_mass();
     println!(
         "A33 {:.4e} A44 {:.4e} A55 {:.4e}",
@@ -298,11 +299,9 @@ fn builtin_heave_order_at_the_papers_headings_is_wamits() {
     }
 }
 
-/// Heave at every 15 deg: not WAMIT's order yet at 120 deg against 150 and 165 deg
-/// (docs/ship-motion.md says why: the column waterline is not in the interaction model).
-/// Run with `--ignored` to see the pairs.
+/// Heave at every 15 deg from head to beam sea: the order of the sea-state-3 sigmas is
+/// WAMIT's, pair by pair (`--nocapture` prints them).
 #[test]
-#[ignore]
 fn builtin_heave_heading_order_is_wamits() {
     let Some(t) = table() else { return };
     let (w, b) = (sigmas(t), sigmas(builtin()));
@@ -362,4 +361,58 @@ fn bad_files_name_the_line_and_the_fault() {
         e.contains("no/such/file.4") && e.contains("cannot read"),
         "{e}"
     );
+}
+
+/// Added mass and damping of heave, roll and pitch against WAMIT's (semisub.1, dimensional
+/// A = rho A_bar, B = rho w B_bar with ULEN = 1) at every tabulated period: added mass within
+/// 10 %, damping within 20 % wherever it is above a fifth of its largest value.
+#[test]
+fn builtin_added_mass_and_damping_near_wamits() {
+    let path = wamit_dir().join("semisub.1");
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        eprintln!("SKIPPED: {} is absent", path.display());
+        return;
+    };
+    let v = builtin();
+    let mut rows = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        let f: Vec<f64> = line
+            .split_whitespace()
+            .map(|x| {
+                x.parse()
+                    .unwrap_or_else(|_| panic!("semisub.1:{}: {x}", n + 1))
+            })
+            .collect();
+        let (per, i, j) = (f[0], f[1] as usize, f[2] as usize);
+        if per > 0.0 && i == j && (3..=5).contains(&i) {
+            rows.push((
+                per,
+                i - 1,
+                1025.0 * f[3],
+                1025.0 * 2.0 * std::f64::consts::PI / per * f[4],
+            ));
+        }
+    }
+    assert!(rows.len() > 60, "{} rows", rows.len());
+    for m in 2..5 {
+        let bmax = rows
+            .iter()
+            .filter(|r| r.1 == m)
+            .map(|r| r.3)
+            .fold(0.0, f64::max);
+        for &(per, _, a, b) in rows.iter().filter(|r| r.1 == m) {
+            let w = 2.0 * std::f64::consts::PI / per;
+            let (ab, bb) = (v.added_mass_at(w)[m][m], v.damping(w)[m][m]);
+            assert!(
+                (ab / a - 1.0).abs() < 0.1,
+                "mode {m} T {per}: A {ab:.4e} vs WAMIT {a:.4e}"
+            );
+            if b > 0.2 * bmax {
+                assert!(
+                    (bb / b - 1.0).abs() < 0.2,
+                    "mode {m} T {per}: B {bb:.4e} vs WAMIT {b:.4e}"
+                );
+            }
+        }
+    }
 }

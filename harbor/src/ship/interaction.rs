@@ -1,13 +1,13 @@
-//! Hydrodynamic interaction between submerged parts of the hull through the deep-water
-//! free-surface Green function (point-dipole, multiple-scattering model).
+//! The deep-water free-surface Green function, used by the panel method (`panel`).
 //!
 //! Green function for the time factor e^{i w t}, K = w^2 / g, source at xi, field at x, both
 //! below the surface (Wehausen and Laitone; Newman):
 //! G = 1/r + 1/r1 + 2 K F(R, Z) - 2 pi i K e^{K Z} J0(K R), Z = z + zeta < 0,
 //! F = PV int_0^inf e^{k Z} J0(k R) / (k - K) dk.
 //! Since (d/dZ - K) F = 1/r1, F = e^{K Z} [F(R, 0) - int_0^{|Z|} e^{K s} / sqrt(R^2 + s^2) ds]
-//! with Havelock's F(R, 0) = -(pi/2) [H0(K R) + Y0(K R)] (H Struve, Y Bessel). Only G - 1/r is
-//! used between the parts: the Rankine part 1/r is what the strip coefficients stand for.
+//! with Havelock's F(R, 0) = -(pi/2) [H0(K R) + Y0(K R)] (H Struve, Y Bessel). `kernel` gives
+//! G - 1/r and its derivatives; the panel method tabulates its wave part once and integrates
+//! the Rankine parts 1/r and 1/r1 over the panels itself.
 
 use num_complex::Complex64;
 use std::f64::consts::PI;
@@ -216,31 +216,6 @@ pub fn kernel(k: f64, r: f64, z: f64) -> Kernel {
         gzz: c((2.0 * z * z - r * r) / r1.powi(5) + 2.0 * k * f_zz, gi_zz),
         gr_over_r: c(-1.0 / r1.powi(3) + 2.0 * k * f_r_over_r, gi_r_over_r),
     }
-}
-
-/// u(x) = T D for a dipole D at xi (potential (1/4 pi) D . grad_xi (G - 1/r)).
-pub fn dipole_tensor(k: f64, x: [f64; 3], xi: [f64; 3]) -> [[Complex64; 3]; 3] {
-    let (dx, dy) = (x[0] - xi[0], x[1] - xi[1]);
-    let r = (dx * dx + dy * dy).sqrt();
-    let z = x[2] + xi[2];
-    let kk = kernel(k, r, z);
-    let e = if r > 0.0 {
-        [dx / r, dy / r]
-    } else {
-        [0.0, 0.0]
-    };
-    let s = 1.0 / (4.0 * PI);
-    let mut t = [[Complex64::new(0.0, 0.0); 3]; 3];
-    for a in 0..2 {
-        for b in 0..2 {
-            let d = if a == b { 1.0 } else { 0.0 };
-            t[a][b] = -(kk.grr * (e[a] * e[b]) + kk.gr_over_r * (d - e[a] * e[b])) * s;
-        }
-        t[a][2] = kk.grz * e[a] * s;
-        t[2][a] = -kk.grz * e[a] * s;
-    }
-    t[2][2] = kk.gzz * s;
-    t
 }
 
 #[cfg(test)]

@@ -11,6 +11,7 @@
 pub mod builtin;
 pub mod interaction;
 pub mod motion;
+pub mod panel;
 pub mod rao;
 pub mod stats;
 
