@@ -27,12 +27,17 @@ fn main() {
     sc.simulation.step = 0.01;
     sc.output.interval = 0.01;
     sc.sea.components = 100;
-    let (t_vessel, vessel) = best_of(3, || scenario::load_vessel(&sc.vessel.rao).unwrap());
+    // The built-in vessel is computed once per process and cloned after that, so only the
+    // first call measures its construction.
+    let (t_vessel, vessel) = best_of(1, || scenario::load_vessel(&sc.vessel.rao).unwrap());
     let (t_all, cases) = best_of(3, || paper::run_cases(&sc, &vessel, &[1]).unwrap());
     assert_eq!(cases.len(), 3);
     let simulated = 3.0 * sc.simulation.duration;
     println!("paper work (3 headings x 600 s, 100 Hz, 100 components, rayon):");
-    println!("  vessel build       {:8.1} ms", 1e3 * t_vessel);
+    println!(
+        "  vessel build       {:8.1} ms  (first call; cached after)",
+        1e3 * t_vessel
+    );
     println!(
         "  three runs         {:8.1} ms  ({:.1} us per simulated second)",
         1e3 * t_all,
