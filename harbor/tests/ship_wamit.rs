@@ -65,12 +65,12 @@ fn comparison_table() {
         (2, "pitch", "deg/m", 180.0 / std::f64::consts::PI),
     ] {
         println!(
-            "\n| {name} |{unit}| chi = 180: WAMIT | built-in | chi = 45: WAMIT | built-in | chi = 90: WAMIT | built-in |"
+            "\n| {name} ({unit}) | chi = 180: WAMIT | built-in | chi = 45: WAMIT | built-in | chi = 90: WAMIT | built-in |"
         );
-        println!("|---|---|---|---|---|---|---|---|");
+        println!("|---|---|---|---|---|---|---|");
         for per in periods {
             let w = 2.0 * std::f64::consts::PI / per;
-            let mut row = format!("| {per} s | |");
+            let mut row = format!("| {per} s |");
             for h in HEADINGS {
                 let a = t.rao(w, h).to_array()[m].norm() * scale;
                 let b = v.rao(w, h).to_array()[m].norm() * scale;
