@@ -616,28 +616,30 @@ fn module_tokens(ctx: &Ctx<'_>, fns: &[Function], has_inputs: bool) -> TokenStre
 
     // Finite-input checks, in a fixed order: parameters, q, q', ship motion, inputs.
     let mut checks: Vec<TokenStream> = Vec::new();
+    let mut check_names: Vec<String> = Vec::new();
     for p in &sys.parameters {
         let id = format_ident!("{}", p.symbol.as_symbol().expect("symbol").ident());
-        let name = id.to_string();
-        checks.push(quote! { (#name, p.#id) });
+        check_names.push(id.to_string());
+        checks.push(quote! { p.#id });
     }
     for (i, c) in sys.coordinates.iter().enumerate() {
         let i = proc_macro2::Literal::usize_unsuffixed(i);
         let (a, b) = (c.symbol.name(), format!("{}_d", c.symbol.name()));
-        checks.push(quote! { (#a, q[#i]) });
-        checks.push(quote! { (#b, q_d[#i]) });
+        check_names.extend([a, b]);
+        checks.push(quote! { q[#i] });
+        checks.push(quote! { q_d[#i] });
     }
     for s in &sys.prescribed {
         for e in [s.q, s.qd, s.qdd] {
             let id = format_ident!("{}", e.as_symbol().expect("symbol").ident());
-            let name = id.to_string();
-            checks.push(quote! { (#name, s.#id) });
+            check_names.push(id.to_string());
+            checks.push(quote! { s.#id });
         }
     }
     for inp in &sys.inputs {
         let id = format_ident!("{}", inp.symbol.as_symbol().expect("symbol").ident());
-        let name = id.to_string();
-        checks.push(quote! { (#name, u.#id) });
+        check_names.push(id.to_string());
+        checks.push(quote! { u.#id });
     }
     let (inputs_item, accel_sig, rhs) = if has_inputs {
         (
@@ -688,7 +690,7 @@ fn module_tokens(ctx: &Ctx<'_>, fns: &[Function], has_inputs: bool) -> TokenStre
 
         #[doc = #accel_doc]
         pub fn accelerations(#accel_sig) -> Result<#vt, EomError> {
-            crate::check_finite(&[#(#checks),*])?;
+            crate::check_finite(&[#(#check_names),*], [#(#checks),*])?;
             let (m, c) = mass_matrix_and_bias(p, q, q_d, s);
             let rhs = #rhs;
             crate::solve_mass_matrix(m, rhs, MODEL)
@@ -826,9 +828,18 @@ pub fn emit_root(doc: &str, modules: &[&System]) -> (String, String) {
 
         impl std::error::Error for EomError {}
 
-        pub(crate) fn check_finite(values: &[(&'static str, f64)]) -> Result<(), EomError> {
-            match values.iter().find(|(_, v)| !v.is_finite()) {
-                Some(&(name, value)) => Err(EomError::NonFinite { name, value }),
+        /// `Err` naming the first of `values` that is NaN or infinite. The common case, all
+        /// finite, is one pass without branches.
+        #[inline]
+        pub(crate) fn check_finite<const N: usize>(
+            names: &[&'static str; N],
+            values: [f64; N],
+        ) -> Result<(), EomError> {
+            if values.iter().fold(true, |all, v| all & v.is_finite()) {
+                return Ok(());
+            }
+            match names.iter().zip(values).find(|(_, v)| !v.is_finite()) {
+                Some((name, value)) => Err(EomError::NonFinite { name, value }),
                 None => Ok(()),
             }
         }
@@ -847,8 +858,10 @@ pub fn emit_root(doc: &str, modules: &[&System]) -> (String, String) {
         {
             let singular = EomError::SingularMassMatrix { model };
             let n = m.nrows();
-            // L below the diagonal (unit diagonal implied), D on it.
+            // L below the diagonal (unit diagonal implied), D on it, 1 / D beside: one
+            // division per pivot.
             let mut l = m.clone();
+            let mut inv_d = OVector::<f64, N>::zeros();
             for j in 0..n {
                 let mut d = m[(j, j)];
                 for k in 0..j {
@@ -858,12 +871,13 @@ pub fn emit_root(doc: &str, modules: &[&System]) -> (String, String) {
                     return Err(singular);
                 }
                 l[(j, j)] = d;
+                inv_d[j] = 1.0 / d;
                 for i in j + 1..n {
                     let mut v = m[(i, j)];
                     for k in 0..j {
                         v -= l[(i, k)] * l[(j, k)] * l[(k, k)];
                     }
-                    l[(i, j)] = v / d;
+                    l[(i, j)] = v * inv_d[j];
                 }
             }
             let largest = (0..n).map(|i| l[(i, i)]).fold(0.0, f64::max);
@@ -878,7 +892,7 @@ pub fn emit_root(doc: &str, modules: &[&System]) -> (String, String) {
                 }
             }
             for i in 0..n {
-                x[i] /= l[(i, i)];
+                x[i] *= inv_d[i];
             }
             for i in (0..n).rev() {
                 for k in i + 1..n {

@@ -59,9 +59,18 @@ impl std::fmt::Display for EomError {
     }
 }
 impl std::error::Error for EomError {}
-pub(crate) fn check_finite(values: &[(&'static str, f64)]) -> Result<(), EomError> {
-    match values.iter().find(|(_, v)| !v.is_finite()) {
-        Some(&(name, value)) => Err(EomError::NonFinite { name, value }),
+/// `Err` naming the first of `values` that is NaN or infinite. The common case, all
+/// finite, is one pass without branches.
+#[inline]
+pub(crate) fn check_finite<const N: usize>(
+    names: &[&'static str; N],
+    values: [f64; N],
+) -> Result<(), EomError> {
+    if values.iter().fold(true, |all, v| all & v.is_finite()) {
+        return Ok(());
+    }
+    match names.iter().zip(values).find(|(_, v)| !v.is_finite()) {
+        Some((name, value)) => Err(EomError::NonFinite { name, value }),
         None => Ok(()),
     }
 }
@@ -82,6 +91,7 @@ where
     };
     let n = m.nrows();
     let mut l = m.clone();
+    let mut inv_d = OVector::<f64, N>::zeros();
     for j in 0..n {
         let mut d = m[(j, j)];
         for k in 0..j {
@@ -91,12 +101,13 @@ where
             return Err(singular);
         }
         l[(j, j)] = d;
+        inv_d[j] = 1.0 / d;
         for i in j + 1..n {
             let mut v = m[(i, j)];
             for k in 0..j {
                 v -= l[(i, k)] * l[(j, k)] * l[(k, k)];
             }
-            l[(i, j)] = v / d;
+            l[(i, j)] = v * inv_d[j];
         }
     }
     let largest = (0..n).map(|i| l[(i, i)]).fold(0.0, f64::max);
@@ -110,7 +121,7 @@ where
         }
     }
     for i in 0..n {
-        x[i] /= l[(i, i)];
+        x[i] *= inv_d[i];
     }
     for i in (0..n).rev() {
         for k in i + 1..n {
