@@ -104,7 +104,9 @@ struct Args {
     u: bool,
 }
 
-fn signature(ctx: &Ctx<'_>, args: Args, body: &Body) -> TokenStream {
+/// The parameter list of a function (`p: &Params, q: &Vector3<f64>, ...`) and its argument
+/// names (`p, q, ...`), for passing the parameters on.
+fn signature(ctx: &Ctx<'_>, args: Args, body: &Body) -> (TokenStream, TokenStream) {
     let (vt, _) = types(ctx.n);
     let used = |pred: &dyn Fn(SymbolKind, u8) -> bool| {
         body.symbols.iter().any(|e| {
@@ -119,48 +121,38 @@ fn signature(ctx: &Ctx<'_>, args: Args, body: &Body) -> TokenStream {
             format_ident!("_{}", base)
         }
     };
-    let mut out = Vec::new();
+    let mut names = Vec::new();
+    let mut types = Vec::new();
     if args.u && !args.q {
-        let u = name("u", used(&|k, _| k == SymbolKind::Input));
-        out.push(quote! { #u: &Inputs });
-        return quote! { #(#out),* };
+        names.push(name("u", used(&|k, _| k == SymbolKind::Input)));
+        types.push(quote! { &Inputs });
+    } else {
+        names.push(name("p", used(&|k, _| k == SymbolKind::Parameter)));
+        types.push(quote! { &Params });
+        if args.q {
+            names.push(name(
+                "q",
+                used(&|k, o| k == SymbolKind::Coordinate && o == 0),
+            ));
+            types.push(quote! { &#vt });
+        }
+        if args.q_d {
+            names.push(name(
+                "q_d",
+                used(&|k, o| k == SymbolKind::Coordinate && o == 1),
+            ));
+            types.push(quote! { &#vt });
+        }
+        if args.s {
+            names.push(name("s", used(&|k, _| k == SymbolKind::Prescribed)));
+            types.push(quote! { &ShipMotion });
+        }
+        if args.u {
+            names.push(name("u", used(&|k, _| k == SymbolKind::Input)));
+            types.push(quote! { &Inputs });
+        }
     }
-    let p = name("p", used(&|k, _| k == SymbolKind::Parameter));
-    out.push(quote! { #p: &Params });
-    if args.q {
-        let q = name("q", used(&|k, o| k == SymbolKind::Coordinate && o == 0));
-        out.push(quote! { #q: &#vt });
-    }
-    if args.q_d {
-        let q = name("q_d", used(&|k, o| k == SymbolKind::Coordinate && o == 1));
-        out.push(quote! { #q: &#vt });
-    }
-    if args.s {
-        let s = name("s", used(&|k, _| k == SymbolKind::Prescribed));
-        out.push(quote! { #s: &ShipMotion });
-    }
-    if args.u {
-        let u = name("u", used(&|k, _| k == SymbolKind::Input));
-        out.push(quote! { #u: &Inputs });
-    }
-    quote! { #(#out),* }
-}
-
-/// The argument names of a signature `a: &A, b: &B`, as `a, b`.
-fn call_args(sig: &TokenStream) -> TokenStream {
-    let parser = syn::punctuated::Punctuated::<syn::FnArg, syn::Token![,]>::parse_terminated;
-    let args = syn::parse::Parser::parse2(parser, sig.clone()).expect("signature parses");
-    let names: Vec<TokenStream> = args
-        .iter()
-        .map(|a| match a {
-            syn::FnArg::Typed(t) => {
-                let pat = &t.pat;
-                quote! { #pat }
-            }
-            syn::FnArg::Receiver(_) => unreachable!("generated functions take no self"),
-        })
-        .collect();
-    quote! { #(#names),* }
+    (quote! { #(#names: #types),* }, quote! { #(#names),* })
 }
 
 fn unpack(ctx: &Ctx<'_>, body: &Body) -> Vec<TokenStream> {
@@ -194,7 +186,7 @@ fn function(
             ..Lowering::default()
         },
     );
-    let sig = signature(ctx, args, &body);
+    let (sig, args) = signature(ctx, args, &body);
     let unpack = unpack(ctx, &body);
     let lets = &body.lets;
     let fname = format_ident!("{}", name);
@@ -255,7 +247,6 @@ fn function(
         // function runs them with AVX2 where the CPU has it (same bits, see trig.rs).
         let fname_in = format_ident!("{}_in", name);
         let fname_avx2 = format_ident!("{}_avx2", name);
-        let args = call_args(&sig);
         let avx2_doc = format!(
             " [`{name}`] compiled with AVX2 enabled: calling it is sound because an `Avx2` \
              token exists only when the CPU has AVX2."

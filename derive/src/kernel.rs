@@ -220,23 +220,36 @@ kernel! {
         fn sin_cos_n<const N: usize>(self, x: [f64; N]) -> ([f64; N], [f64; N]) {
             let mut sin = [0.0; N];
             let mut cos = [0.0; N];
-            let mut i = 0;
-            #[cfg(target_arch = "x86_64")]
-            {
-                while i + 2 <= N {
-                    let (s, c) = sin_cos_reduced(x86::F64x2::new([x[i], x[i + 1]]));
-                    [sin[i], sin[i + 1]] = s.to_array();
-                    [cos[i], cos[i + 1]] = c.to_array();
-                    i += 2;
-                }
-            }
-            while i < N {
-                (sin[i], cos[i]) = sin_cos_reduced(x[i]);
-                i += 1;
-            }
-            sin_cos_out_of_range(&x, &mut sin, &mut cos);
+            sin_cos_from(0, &x, &mut sin, &mut cos);
             (sin, cos)
         }
+    }
+
+    /// The lanes `from..N` in SSE2 pairs (on x86-64), the last one alone, then the lanes
+    /// out of the reduced range by `f64::sin_cos`: the baseline lanes, and the rest of the
+    /// AVX2 ones.
+    #[inline(always)]
+    fn sin_cos_from<const N: usize>(
+        from: usize,
+        x: &[f64; N],
+        sin: &mut [f64; N],
+        cos: &mut [f64; N],
+    ) {
+        let mut i = from;
+        #[cfg(target_arch = "x86_64")]
+        {
+            while i + 2 <= N {
+                let (s, c) = sin_cos_reduced(x86::F64x2::new([x[i], x[i + 1]]));
+                [sin[i], sin[i + 1]] = s.to_array();
+                [cos[i], cos[i + 1]] = c.to_array();
+                i += 2;
+            }
+        }
+        while i < N {
+            (sin[i], cos[i]) = sin_cos_reduced(x[i]);
+            i += 1;
+        }
+        sin_cos_out_of_range(x, sin, cos);
     }
 
     /// Four doubles at a time with AVX2. A value exists only when the CPU has AVX2
@@ -280,17 +293,7 @@ kernel! {
                 [cos[i], cos[i + 1], cos[i + 2], cos[i + 3]] = c.to_array();
                 i += 4;
             }
-            while i + 2 <= N {
-                let (s, c) = sin_cos_reduced(x86::F64x2::new([x[i], x[i + 1]]));
-                [sin[i], sin[i + 1]] = s.to_array();
-                [cos[i], cos[i + 1]] = c.to_array();
-                i += 2;
-            }
-            while i < N {
-                (sin[i], cos[i]) = sin_cos_reduced(x[i]);
-                i += 1;
-            }
-            sin_cos_out_of_range(&x, &mut sin, &mut cos);
+            sin_cos_from(i, &x, &mut sin, &mut cos);
             (sin, cos)
         }
     }
