@@ -1,6 +1,6 @@
 //! Our generated code, `harbor_eom::crane`, on the benchmark's samples.
 
-use harbor_eom::ShipMotion;
+use harbor_eom::crane::Prescribed as ShipMotion;
 use harbor_eom::crane::{self, Inputs, Params};
 use nalgebra::{Matrix3, Vector3};
 

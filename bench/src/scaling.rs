@@ -60,11 +60,11 @@ impl OursRow {
 pub fn run_one(k: usize) -> String {
     let t0 = Instant::now();
     let sys = model::chain(k);
-    let eom = sys.equations_of_motion();
+    let eom = sys.equations_of_motion().expect("the chain derives");
     let t1 = Instant::now();
-    let (source, mc) = derive::emit_mass_matrix_and_bias(&sys, &eom);
+    let (source, mc) = derive::emit_mass_matrix_and_bias(&sys, &eom).expect("the chain emits");
     let t2 = Instant::now();
-    let module = derive::emit_system(&sys, &eom);
+    let module = derive::emit_system(&sys, &eom, "").expect("the chain emits");
     let t3 = Instant::now();
     std::hint::black_box((&source, &module.source));
     OursRow {

@@ -9,6 +9,7 @@ use quote::{format_ident, quote};
 use crate::compact::compact;
 use crate::expr::{Expr, Node};
 use crate::factor::horner;
+use crate::names::Names;
 use crate::rational::Rational;
 use crate::trig::simplify;
 
@@ -133,7 +134,7 @@ pub struct Body {
 
 /// Options of [`lower`].
 #[derive(Clone, Copy, Debug)]
-pub struct Lowering {
+pub struct Lowering<'a> {
     /// Recombine products of sines and cosines into functions of angle sums and differences
     /// (see [`crate::compact`]); each such function is computed once from the sines and
     /// cosines of the single angles, so no sin/cos call is added.
@@ -143,10 +144,10 @@ pub struct Lowering {
     /// The name of a value implementing the emitted kernel's [`crate::Lanes`] (`lanes`):
     /// with it, the sines and cosines of all angles come from one call in vector lanes,
     /// `lanes.sin_cos_n([..])`; without it, from `f64::sin_cos` per angle.
-    pub trig_kernel: Option<&'static str>,
+    pub trig_kernel: Option<&'a str>,
 }
 
-impl Default for Lowering {
+impl Default for Lowering<'_> {
     fn default() -> Self {
         Lowering {
             compact: true,
@@ -178,31 +179,50 @@ fn angle_name(arg: Expr) -> Option<String> {
     Some(name)
 }
 
-/// Lower outputs to Rust: factor, find shared subexpressions, name them, emit tokens.
+/// Lower outputs to Rust: factor, find shared subexpressions, name them, emit tokens. The
+/// names are bound in a scope of their own that holds the outputs' symbols; see
+/// [`lower_in`] to lower into the scope of a whole function.
+pub fn lower(outputs: &[Output], opts: Lowering<'_>) -> Body {
+    let mut names = Names::with_reserved(outputs.iter().flat_map(|o| {
+        o.expr
+            .free_symbols()
+            .into_iter()
+            .map(|s| s.as_symbol().expect("symbol").ident())
+    }));
+    if let Some(lanes) = opts.trig_kernel {
+        names.fresh(lanes);
+    }
+    lower_in(outputs, opts, &mut names)
+}
+
+/// [`lower`] into the scope `names`, which must already hold every symbol the outputs read
+/// and the function's arguments: every name made here is taken from it.
 ///
-/// Sin and cos of a symbol are always bound, as `s_<name>` and `c_<name>` (one `sin_cos` call
-/// when both are used); any other node that is used twice or more becomes a binding named
-/// `<label>_<k>` after the first output that needs it, so a change in one output renames
-/// only that output's subexpressions.
-pub fn lower(outputs: &[Output], opts: Lowering) -> Body {
+/// Sin and cos of a symbol are always bound, preferably as `s_<name>` and `c_<name>` (one
+/// `sin_cos` call when both are used); any other node that is used twice or more becomes a
+/// binding named `<label>_<k>` after the first output that needs it, so a change in one
+/// output renames only that output's subexpressions.
+pub fn lower_in(outputs: &[Output], opts: Lowering<'_>, names: &mut Names) -> Body {
     if !opts.compact {
-        return lower_forms(outputs, false, opts);
+        return lower_forms(outputs, false, opts, names);
     }
     // The compact forms read better, but among many angles their combinations can cost more
     // than the sharing they prevent: keep whichever evaluates with fewer operations (ties go
     // to the compact forms). Counting is cheap; only the winner is lowered to tokens.
-    let form = |use_compact: bool| -> Vec<Expr> {
-        outputs
-            .iter()
-            .map(|o| {
-                let e = if use_compact { compact(o.expr) } else { o.expr };
-                if opts.factor { horner(e) } else { e }
-            })
-            .collect()
-    };
-    let short = cse_ops(&form(true));
-    let plain = cse_ops(&form(false));
-    lower_forms(outputs, short <= plain, opts)
+    let short = cse_ops(&forms(outputs, true, opts.factor));
+    let plain = cse_ops(&forms(outputs, false, opts.factor));
+    lower_forms(outputs, short <= plain, opts, names)
+}
+
+/// The expressions as they will be evaluated: compact or plain, factored or not.
+fn forms(outputs: &[Output], use_compact: bool, factor: bool) -> Vec<Expr> {
+    outputs
+        .iter()
+        .map(|o| {
+            let e = if use_compact { compact(o.expr) } else { o.expr };
+            if factor { horner(e) } else { e }
+        })
+        .collect()
 }
 
 /// Arithmetic operations of the outputs with every distinct node evaluated once: what
@@ -215,10 +235,7 @@ fn cse_ops(exprs: &[Expr]) -> usize {
         if !seen.insert(e) {
             continue;
         }
-        if let Node::Sin(a) | Node::Cos(a) = &*e.node()
-            && a.as_symbol().is_none()
-            && angle_name(*a).is_some()
-        {
+        if combination_angle(e).is_some() {
             stack.push(horner(simplify(e)));
             continue;
         }
@@ -234,88 +251,161 @@ fn is_trig_of_symbol(e: Expr) -> bool {
     matches!(&*e.node(), Node::Sin(a) | Node::Cos(a) if a.as_symbol().is_some())
 }
 
-fn lower_forms(outputs: &[Output], use_compact: bool, opts: Lowering) -> Body {
-    let factor = opts.factor;
-    let exprs: Vec<Expr> = outputs
-        .iter()
-        .map(|o| {
-            let e = if use_compact { compact(o.expr) } else { o.expr };
-            if factor { horner(e) } else { e }
-        })
-        .collect();
-    // Reference counts over the DAG of all outputs.
+/// The argument of a sine or cosine of an integer combination of two or more symbols (not
+/// of a single symbol): such a node is computed from the single angles' sines and cosines.
+fn combination_angle(e: Expr) -> Option<Expr> {
+    match &*e.node() {
+        Node::Sin(a) | Node::Cos(a) if a.as_symbol().is_none() && angle_name(*a).is_some() => {
+            Some(*a)
+        }
+        _ => None,
+    }
+}
+
+/// A sine or cosine of an angle combination, with its name and its expansion into the
+/// single angles' sines and cosines.
+struct Combo {
+    node: Expr,
+    name: String,
+    expansion: Expr,
+}
+
+/// The statements and costs of a body as they are written.
+struct Writer {
+    lets: Vec<TokenStream>,
+    ops: OpCount,
+}
+
+fn lower_forms(
+    outputs: &[Output],
+    use_compact: bool,
+    opts: Lowering<'_>,
+    names: &mut Names,
+) -> Body {
+    let exprs = forms(outputs, use_compact, opts.factor);
     let mut refs: HashMap<Expr, usize> = HashMap::new();
     let mut order: Vec<Expr> = Vec::new();
     for &e in &exprs {
         count_refs(e, &mut refs, &mut order);
     }
-    let mut before = OpCount::default();
+    let mut ops_before_cse = OpCount::default();
     for &e in &exprs {
-        before.plus(tree_ops(e));
+        ops_before_cse.plus(tree_ops(e));
     }
-    let mut names = Scope {
-        names: HashMap::new(),
-        muls: HashMap::new(),
-        temps: Vec::new(),
-        emitted: Default::default(),
-        pending: Default::default(),
-        temp_ops: Default::default(),
+    let mut scope = Bindings::default();
+    let mut out = Writer {
+        lets: Vec::new(),
+        ops: OpCount::default(),
     };
-    let mut lets = Vec::new();
-    let mut ops = OpCount::default();
-    let mut symbols = Vec::new();
-    // Sines and cosines of angle combinations, expanded into the single angles' atoms.
+    let mut combos = angle_combinations(&order);
+    let (symbols, angles) = trig_atoms(&order, &combos, &mut scope, names);
+    trig_calls(&angles, opts.trig_kernel, &mut out);
+    for c in &mut combos {
+        c.name = names.fresh(&c.name);
+        scope.names.insert(c.node, c.name.clone());
+    }
+    plan_pairs(&exprs, &combos, &refs, &mut scope, names);
+    for c in &combos {
+        let (tokens, _) = tokens_of(c.expansion, &scope, true);
+        let ident = format_ident!("{}", c.name);
+        out.lets.extend(scope.take_pending());
+        out.lets.push(quote! { let #ident = #tokens; });
+        out.ops.plus(unshared_ops(c.expansion, &scope));
+    }
+    let results = shared_bindings_and_results(outputs, &exprs, &refs, &mut scope, names, &mut out);
+    out.ops.plus(scope.temp_ops.get());
+    Body {
+        lets: out.lets,
+        results,
+        symbols,
+        ops: out.ops,
+        ops_before_cse,
+    }
+}
+
+/// Step 1: the sines and cosines of angle combinations in the outputs, with their preferred
+/// names `s_<angles>` / `c_<angles>` and expanded into the single angles' atoms, in the order
+/// of their names.
+fn angle_combinations(order: &[Expr]) -> Vec<Combo> {
     let mut combos: Vec<(Expr, String, Expr)> = Vec::new();
-    let mut combo_nodes: Vec<Expr> = Vec::new();
-    for &e in &order {
-        if let Node::Sin(a) | Node::Cos(a) = &*e.node()
-            && a.as_symbol().is_none()
-            && let Some(n) = angle_name(*a)
-        {
+    for &e in order {
+        if let Some(a) = combination_angle(e) {
             let f = if matches!(&*e.node(), Node::Sin(_)) {
                 "s"
             } else {
                 "c"
             };
-            let expansion = horner(simplify(e));
-            combos.push((e, format!("{f}_{n}"), expansion));
-            let mut seen = std::collections::HashSet::new();
-            post_order(expansion, &mut seen, &mut combo_nodes);
+            let n = angle_name(a).expect("combination angles have names");
+            combos.push((e, format!("{f}_{n}"), horner(simplify(e))));
         }
     }
     combos.sort_by(|a, b| a.1.cmp(&b.1));
-    // Trig atoms of symbols, grouped per angle.
-    let mut angles: BTreeMap<String, (bool, bool)> = BTreeMap::new();
+    combos
+        .into_iter()
+        .map(|(node, name, expansion)| Combo {
+            node,
+            name,
+            expansion,
+        })
+        .collect()
+}
+
+/// The angles whose sine (first) or cosine (second) is used, by angle identifier, with the
+/// bound names of those atoms.
+type Angles = BTreeMap<String, (Option<String>, Option<String>)>;
+
+/// Step 2: the symbols the body reads and the sines and cosines of single symbols, named
+/// `s_<angle>` and `c_<angle>`.
+fn trig_atoms(
+    order: &[Expr],
+    combos: &[Combo],
+    scope: &mut Bindings,
+    names: &mut Names,
+) -> (Vec<Expr>, Angles) {
+    let mut combo_nodes: Vec<Expr> = Vec::new();
+    for c in combos {
+        let mut seen = std::collections::HashSet::new();
+        post_order(c.expansion, &mut seen, &mut combo_nodes);
+    }
+    let mut symbols = Vec::new();
+    let mut angles = Angles::new();
     for &e in order.iter().chain(&combo_nodes) {
         match &*e.node() {
             Node::Sym(_) if !symbols.contains(&e) => symbols.push(e),
-            Node::Sin(a) | Node::Cos(a) if a.as_symbol().is_some() => {
+            Node::Sin(a) | Node::Cos(a)
+                if a.as_symbol().is_some() && !scope.names.contains_key(&e) =>
+            {
                 let id = a.as_symbol().expect("symbol").ident();
-                let entry = angles.entry(id.clone()).or_insert((false, false));
-                if matches!(&*e.node(), Node::Sin(_)) {
-                    entry.0 = true;
-                    names.names.insert(e, format!("s_{id}"));
+                let is_sin = matches!(&*e.node(), Node::Sin(_));
+                let name = names.fresh(&format!("{}_{id}", if is_sin { "s" } else { "c" }));
+                let entry = angles.entry(id).or_insert((None, None));
+                if is_sin {
+                    entry.0 = Some(name.clone());
                 } else {
-                    entry.1 = true;
-                    names.names.insert(e, format!("c_{id}"));
+                    entry.1 = Some(name.clone());
                 }
+                scope.names.insert(e, name);
             }
             _ => {}
         }
     }
     symbols.sort_by(|a, b| a.structural_cmp(*b));
-    match opts.trig_kernel {
+    (symbols, angles)
+}
+
+/// Step 3: the calls that compute the sines and cosines of every angle.
+fn trig_calls(angles: &Angles, kernel: Option<&str>, out: &mut Writer) {
+    let side = |name: &Option<String>| match name {
+        Some(n) => {
+            let id = format_ident!("{}", n);
+            quote! { #id }
+        }
+        None => quote! { _ },
+    };
+    match kernel {
         Some(lanes) if angles.len() >= 2 => {
             // One call for every angle: `let ([s_a, s_b], [c_a, c_b]) = lanes.sin_cos_n([a, b]);`
             let lanes = format_ident!("{}", lanes);
-            let pick = |used: bool, name: String| {
-                if used {
-                    let id = format_ident!("{}", name);
-                    quote! { #id }
-                } else {
-                    quote! { _ }
-                }
-            };
             let args: Vec<TokenStream> = angles
                 .keys()
                 .map(|id| {
@@ -323,155 +413,144 @@ fn lower_forms(outputs: &[Output], use_compact: bool, opts: Lowering) -> Body {
                     quote! { #a }
                 })
                 .collect();
-            let sins: Vec<TokenStream> = angles
-                .iter()
-                .map(|(id, (s, _))| pick(*s, format!("s_{id}")))
-                .collect();
-            let coss: Vec<TokenStream> = angles
-                .iter()
-                .map(|(id, (_, c))| pick(*c, format!("c_{id}")))
-                .collect();
-            lets.push(
+            let sins: Vec<TokenStream> = angles.values().map(|(s, _)| side(s)).collect();
+            let coss: Vec<TokenStream> = angles.values().map(|(_, c)| side(c)).collect();
+            out.lets.push(
                 quote! { let ([#(#sins),*], [#(#coss),*]) = #lanes.sin_cos_n([#(#args),*]); },
             );
-            ops.trig += 2 * angles.len();
+            out.ops.trig += 2 * angles.len();
         }
         Some(lanes) => {
             // One angle: the same kernel, so every function rounds its sines alike.
             let lanes = format_ident!("{}", lanes);
-            for (id, (s, c)) in &angles {
+            for (id, (s, c)) in angles {
                 let a = format_ident!("{}", id);
-                let side = |used: bool, name: String| {
-                    if used {
-                        let id = format_ident!("{}", name);
-                        quote! { #id }
-                    } else {
-                        quote! { _ }
-                    }
-                };
-                let (sn, cn) = (side(*s, format!("s_{id}")), side(*c, format!("c_{id}")));
-                lets.push(quote! { let (#sn, #cn) = #lanes.sin_cos(#a); });
-                ops.trig += 2;
+                let (sn, cn) = (side(s), side(c));
+                out.lets
+                    .push(quote! { let (#sn, #cn) = #lanes.sin_cos(#a); });
+                out.ops.trig += 2;
             }
         }
         None => {
-            for (id, (s, c)) in &angles {
+            for (id, (s, c)) in angles {
                 let a = format_ident!("{}", id);
-                let (sn, cn) = (format_ident!("s_{}", id), format_ident!("c_{}", id));
                 match (s, c) {
-                    (true, true) => {
-                        lets.push(quote! { let (#sn, #cn) = #a.sin_cos(); });
-                        ops.trig += 2;
+                    (Some(_), Some(_)) => {
+                        let (sn, cn) = (side(s), side(c));
+                        out.lets.push(quote! { let (#sn, #cn) = #a.sin_cos(); });
+                        out.ops.trig += 2;
                     }
-                    (true, false) => {
-                        lets.push(quote! { let #sn = #a.sin(); });
-                        ops.trig += 1;
+                    (Some(_), None) => {
+                        let sn = side(s);
+                        out.lets.push(quote! { let #sn = #a.sin(); });
+                        out.ops.trig += 1;
                     }
-                    (false, true) => {
-                        lets.push(quote! { let #cn = #a.cos(); });
-                        ops.trig += 1;
+                    (None, Some(_)) => {
+                        let cn = side(c);
+                        out.lets.push(quote! { let #cn = #a.cos(); });
+                        out.ops.trig += 1;
                     }
-                    (false, false) => {}
+                    (None, None) => {}
                 }
             }
         }
     }
-    // Every node that will carry a name: sines and cosines, their combinations, and the
-    // compound nodes used twice or more. Products among the rest regroup their factors into
-    // pairs shared across products.
-    for (node, name, _) in &combos {
-        names.names.insert(*node, name.clone());
-    }
-    {
-        let bound = |n: Expr| {
-            names.names.contains_key(&n)
-                || (is_compound(n) && refs.get(&n).copied().unwrap_or(0) >= 2)
-        };
-        let mut muls: Vec<Expr> = Vec::new();
-        let mut seen = std::collections::HashSet::new();
-        let mut stack: Vec<Expr> = exprs.clone();
-        stack.extend(combos.iter().map(|c| c.2));
-        while let Some(e) = stack.pop() {
-            if !seen.insert(e) {
-                continue;
-            }
-            if is_trig_of_symbol(e) || combos.iter().any(|c| c.0 == e) {
-                continue;
-            }
-            if matches!(&*e.node(), Node::Mul(_)) {
-                muls.push(e);
-            }
-            stack.extend(eval_children(e));
+}
+
+/// Step 4: the products among the outputs (and the combinations' expansions) regroup their
+/// factors into pairs shared across products (`let l_m_p = l * m_p;`), named after their
+/// factors.
+fn plan_pairs(
+    exprs: &[Expr],
+    combos: &[Combo],
+    refs: &HashMap<Expr, usize>,
+    scope: &mut Bindings,
+    names: &mut Names,
+) {
+    let bound = |n: Expr| {
+        scope.names.contains_key(&n) || (is_compound(n) && refs.get(&n).copied().unwrap_or(0) >= 2)
+    };
+    let mut muls: Vec<Expr> = Vec::new();
+    let mut seen = std::collections::HashSet::new();
+    let mut stack: Vec<Expr> = exprs.to_vec();
+    stack.extend(combos.iter().map(|c| c.expansion));
+    while let Some(e) = stack.pop() {
+        if !seen.insert(e) {
+            continue;
         }
-        muls.sort_by(|a, b| a.structural_cmp(*b));
-        let label = |it: Item, temps: &[Pair]| -> String {
-            match it {
-                Item::Temp(t) => temps[t].2.clone(),
-                Item::Factor(b, x) => {
-                    let base = match (b.as_symbol(), names.names.get(&b)) {
-                        (Some(s), _) => s.ident(),
-                        (None, Some(n)) => n.clone(),
-                        (None, None) if bound(b) => "t".to_string(),
-                        (None, None) => "x".to_string(),
-                    };
-                    if x == 1 { base } else { format!("{base}{x}") }
-                }
+        if is_trig_of_symbol(e) || combos.iter().any(|c| c.node == e) {
+            continue;
+        }
+        if matches!(&*e.node(), Node::Mul(_)) {
+            muls.push(e);
+        }
+        stack.extend(eval_children(e));
+    }
+    muls.sort_by(|a, b| a.structural_cmp(*b));
+    let label = |it: Item, temps: &[Pair]| -> String {
+        match it {
+            Item::Temp(t) => temps[t].2.clone(),
+            Item::Factor(b, x) => {
+                let base = match (b.as_symbol(), scope.names.get(&b)) {
+                    (Some(s), _) => s.ident(),
+                    (None, Some(n)) => n.clone(),
+                    (None, None) if bound(b) => "t".to_string(),
+                    (None, None) => "x".to_string(),
+                };
+                if x == 1 { base } else { format!("{base}{x}") }
             }
-        };
-        let (plan, temps) = pair_products(&muls, &label);
-        names.muls = plan;
-        names.emitted = std::cell::RefCell::new(vec![false; temps.len()]);
-        names.temps = temps;
-    }
-    for (_, name, expansion) in &combos {
-        let (tokens, _) = tokens_of(*expansion, &names, true);
-        let ident = format_ident!("{}", name);
-        lets.extend(names.take_pending());
-        lets.push(quote! { let #ident = #tokens; });
-        ops.plus(unshared_ops(*expansion, &names));
-    }
-    // Name shared compound nodes in the order the outputs first need them (post-order).
+        }
+    };
+    let (plan, temps) = pair_products(&muls, &label, names);
+    scope.muls = plan;
+    scope.emitted = std::cell::RefCell::new(vec![false; temps.len()]);
+    scope.temps = temps;
+}
+
+/// Step 5: the compound nodes used twice or more, bound in the order the outputs first need
+/// them (post-order) and named `<label>_<k>` after that output; then the results.
+fn shared_bindings_and_results(
+    outputs: &[Output],
+    exprs: &[Expr],
+    refs: &HashMap<Expr, usize>,
+    scope: &mut Bindings,
+    names: &mut Names,
+    out: &mut Writer,
+) -> Vec<TokenStream> {
     let mut counters: HashMap<String, usize> = HashMap::new();
     let mut results = Vec::new();
-    for (o, &e) in outputs.iter().zip(&exprs) {
+    for (o, &e) in outputs.iter().zip(exprs) {
         let mut stack_order = Vec::new();
         post_order(e, &mut std::collections::HashSet::new(), &mut stack_order);
         for n in stack_order {
-            if names.contains_key(&n) || !is_compound(n) || refs.get(&n).copied().unwrap_or(0) < 2 {
+            if scope.contains_key(&n) || !is_compound(n) || refs.get(&n).copied().unwrap_or(0) < 2 {
                 continue;
             }
             let k = counters.entry(o.label.clone()).or_insert(0);
-            let name = format!("{}_{}", o.label, k);
+            let name = names.fresh(&format!("{}_{}", o.label, k));
             *k += 1;
-            let (tokens, _) = tokens_of(n, &names, true);
+            let (tokens, _) = tokens_of(n, scope, true);
             let ident = format_ident!("{}", name);
-            lets.extend(names.take_pending());
-            lets.push(quote! { let #ident = #tokens; });
+            out.lets.extend(scope.take_pending());
+            out.lets.push(quote! { let #ident = #tokens; });
             // The node's own operations and those of its children evaluated inline.
-            let mut own = planned_ops(n, &names);
+            let mut own = planned_ops(n, scope);
             for ch in eval_children(n) {
-                if !names.contains_key(&ch) {
-                    own.plus(unshared_ops(ch, &names));
+                if !scope.contains_key(&ch) {
+                    own.plus(unshared_ops(ch, scope));
                 }
             }
-            ops.plus(own);
-            names.names.insert(n, name);
+            out.ops.plus(own);
+            scope.names.insert(n, name);
         }
-        let (tokens, _) = tokens_of(e, &names, false);
-        lets.extend(names.take_pending());
+        let (tokens, _) = tokens_of(e, scope, false);
+        out.lets.extend(scope.take_pending());
         results.push(tokens);
-        if !names.contains_key(&e) {
-            ops.plus(unshared_ops(e, &names));
+        if !scope.contains_key(&e) {
+            out.ops.plus(unshared_ops(e, scope));
         }
     }
-    ops.plus(names.temp_ops.get());
-    Body {
-        lets,
-        results,
-        symbols,
-        ops,
-        ops_before_cse: before,
-    }
+    results
 }
 
 fn is_compound(e: Expr) -> bool {
@@ -490,10 +569,7 @@ fn count_refs(e: Expr, refs: &mut HashMap<Expr, usize>, order: &mut Vec<Expr>) {
     order.push(e);
     // A sine or cosine of an angle combination is computed from the single angles' atoms:
     // its argument is not evaluated, so it is not counted as a use.
-    if let Node::Sin(a) | Node::Cos(a) = &*e.node()
-        && a.as_symbol().is_none()
-        && angle_name(*a).is_some()
-    {
+    if combination_angle(e).is_some() {
         return;
     }
     for c in eval_children(e) {
@@ -533,7 +609,7 @@ fn eval_children(e: Expr) -> Vec<Expr> {
 /// The operations of a node itself as emitted: a product with regrouped factors costs one
 /// multiplication per item after the first (the pairs' own cost is counted once, when they
 /// are written).
-fn planned_ops(e: Expr, scope: &Scope) -> OpCount {
+fn planned_ops(e: Expr, scope: &Bindings) -> OpCount {
     if !matches!(&*e.node(), Node::Mul(_)) {
         return own_ops(e);
     }
@@ -565,7 +641,7 @@ fn planned_ops(e: Expr, scope: &Scope) -> OpCount {
 }
 
 /// Operations of an output expression that are not inside a named binding.
-fn unshared_ops(e: Expr, names: &Scope) -> OpCount {
+fn unshared_ops(e: Expr, names: &Bindings) -> OpCount {
     let mut c = planned_ops(e, names);
     for ch in eval_children(e) {
         if !names.contains_key(&ch) {
@@ -597,7 +673,8 @@ impl Item {
 
 /// What the emitter knows while writing tokens: the names of bound nodes and the products
 /// whose factors were regrouped into shared pairs (`let l_m_p = l * m_p;`).
-struct Scope {
+#[derive(Default)]
+struct Bindings {
     names: HashMap<Expr, String>,
     /// Product node -> its positive-exponent factors regrouped.
     muls: HashMap<Expr, Vec<Item>>,
@@ -610,7 +687,7 @@ struct Scope {
     temp_ops: std::cell::Cell<OpCount>,
 }
 
-impl Scope {
+impl Bindings {
     fn contains_key(&self, e: &Expr) -> bool {
         self.names.contains_key(e)
     }
@@ -702,7 +779,11 @@ type Labeler<'a> = dyn Fn(Item, &[Pair]) -> String + 'a;
 
 /// Regroup the factors of the products in `muls` into pairs shared by two or more products,
 /// round by round (most shared pair first, ties in the items' order) until no pair is shared.
-fn pair_products(muls: &[Expr], label: &Labeler<'_>) -> (HashMap<Expr, Vec<Item>>, Vec<Pair>) {
+fn pair_products(
+    muls: &[Expr],
+    label: &Labeler<'_>,
+    names: &mut Names,
+) -> (HashMap<Expr, Vec<Item>>, Vec<Pair>) {
     let mut lists: Vec<(Expr, Vec<Item>)> = muls
         .iter()
         .map(|&m| {
@@ -763,6 +844,7 @@ fn pair_products(muls: &[Expr], label: &Labeler<'_>) -> (HashMap<Expr, Vec<Item>
                 name = format!("p{t}");
             }
             used_names.insert(name.clone());
+            let name = names.fresh(&name);
             temps.push((a, b, name));
             for k in hits {
                 let items = &mut lists[k].1;
@@ -815,7 +897,7 @@ fn rational_tokens(q: Rational) -> (TokenStream, Prec) {
 
 /// Tokens of `e`: a bound node is written by its name unless `expand_self` (the binding's
 /// own `let` statement); children always by name when bound.
-fn tokens_of(e: Expr, names: &Scope, expand_self: bool) -> (TokenStream, Prec) {
+fn tokens_of(e: Expr, names: &Bindings, expand_self: bool) -> (TokenStream, Prec) {
     if !expand_self && let Some(n) = names.get(&e) {
         let id = format_ident!("{}", n);
         return (quote! { #id }, 2);

@@ -573,6 +573,13 @@ impl From<Rational> for Expr {
     }
 }
 
+/// The literal zero, so that models can be built with `..Default::default()`.
+impl Default for Expr {
+    fn default() -> Expr {
+        Expr::ZERO
+    }
+}
+
 impl num_traits::Zero for Expr {
     fn zero() -> Expr {
         Expr::ZERO

@@ -30,7 +30,7 @@ impl DynamicSymbol {
         DynamicSymbol::of_kind(name, SymbolKind::Coordinate)
     }
 
-    /// A prescribed function of time (a ship motion), with its first two derivatives.
+    /// A prescribed function of time, with its first two derivatives.
     pub fn prescribed(name: &str) -> DynamicSymbol {
         DynamicSymbol::of_kind(name, SymbolKind::Prescribed)
     }
@@ -44,13 +44,14 @@ impl DynamicSymbol {
 /// The parts of the bias vector `c`, each a column over the coordinates.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BiasParts {
-    /// Terms quadratic in the generalized velocities (Coriolis and centrifugal), ship still.
+    /// Terms with a generalized velocity and no rate or acceleration of a prescribed motion
+    /// (Coriolis and centrifugal terms).
     pub coriolis: Vec<Expr>,
-    /// `c` at `q' = 0` with the ship still: the weight in the ship's tilted frame.
+    /// `c` at `q' = 0` with the prescribed motions still: the forces of the potential.
     pub gravity: Vec<Expr>,
     /// Every term containing a rate or acceleration of a prescribed motion: it vanishes when
-    /// the ship is still.
-    pub ship_excitation: Vec<Expr>,
+    /// the prescribed motions stand still.
+    pub excitation: Vec<Expr>,
 }
 
 /// The equations of motion `M q'' + c = f` in normal form.
@@ -64,12 +65,14 @@ pub struct EquationsOfMotion {
     pub bias: Vec<Expr>,
     /// `c` split into its parts; they add up to `bias` exactly.
     pub parts: BiasParts,
-    /// The generalized forces `f`.
+    /// The generalized forces `f`, in normal form.
     pub forcing: Vec<Expr>,
+    /// `f` in its parts (set by [`crate::System::equations_of_motion`]; empty otherwise).
+    pub forcing_parts: crate::system::ForcingParts,
 }
 
-/// Lagrange's method for a system with prescribed motions (the ship): the Lagrangian may
-/// depend on time explicitly through prescribed symbols, which [`dt`] differentiates.
+/// Lagrange's method for a system with prescribed motions: the Lagrangian may depend on time
+/// explicitly through prescribed symbols, which [`dt`] differentiates.
 pub struct LagrangesMethod {
     lagrangian: Expr,
     coordinates: Vec<DynamicSymbol>,
@@ -77,17 +80,18 @@ pub struct LagrangesMethod {
 }
 
 impl LagrangesMethod {
-    /// `L = T - U`, the coordinates, and the generalized force on each coordinate.
+    /// `L = T - U`, the coordinates, and the generalized force on each coordinate (an empty
+    /// slice: no forces).
     pub fn new(lagrangian: Expr, coordinates: &[DynamicSymbol], forces: &[Expr]) -> Self {
-        assert_eq!(
-            coordinates.len(),
-            forces.len(),
-            "one generalized force per coordinate"
-        );
+        let forces = if forces.is_empty() {
+            vec![Expr::ZERO; coordinates.len()]
+        } else {
+            forces.to_vec()
+        };
         LagrangesMethod {
             lagrangian,
             coordinates: coordinates.to_vec(),
-            forces: forces.to_vec(),
+            forces,
         }
     }
 
@@ -106,10 +110,18 @@ impl LagrangesMethod {
             .collect()
     }
 
-    /// Form the equations `M q'' + c = f`. Rows are not divided or rescaled.
-    pub fn form_lagranges_equations(&self) -> EquationsOfMotion {
-        let el = self.euler_lagrange();
+    /// Form the equations `M q'' + c = f`. Rows are not divided or rescaled. An error says
+    /// why the Euler-Lagrange expressions are not of that form (forces and coordinates of
+    /// different counts, a row not linear in the accelerations).
+    pub fn form_lagranges_equations(&self) -> Result<EquationsOfMotion, String> {
         let n = self.coordinates.len();
+        if self.forces.len() != n {
+            return Err(format!(
+                "{} generalized forces for {n} coordinates",
+                self.forces.len()
+            ));
+        }
+        let el = self.euler_lagrange();
         // Each row is linear in the accelerations: split its terms (in normal form) by the
         // acceleration they carry. M_ij collects the terms with q_j'' (divided by it), c_i the
         // terms with none. Sub-sums of a normal form, divided by an atom they all contain, are
@@ -136,10 +148,18 @@ impl LagrangesMethod {
                             .iter()
                             .find(|(b, _)| *b == self.coordinates[*j].qdd)
                             .map(|f| f.1);
-                        assert_eq!(x, Some(1), "row {i} is not linear in the accelerations");
+                        if x != Some(1) {
+                            return Err(format!(
+                                "row {} is not linear in the accelerations: a term has {}",
+                                i + 1,
+                                t
+                            ));
+                        }
                         m_terms[*j].push((Expr::product_of(rest), c));
                     }
-                    _ => panic!("row {i} has a product of accelerations: {t}"),
+                    _ => {
+                        return Err(format!("row {} has a product of accelerations: {t}", i + 1));
+                    }
                 }
             }
             for (j, terms) in m_terms.into_iter().enumerate() {
@@ -150,7 +170,7 @@ impl LagrangesMethod {
         let mut parts = BiasParts {
             coriolis: Vec::new(),
             gravity: Vec::new(),
-            ship_excitation: Vec::new(),
+            excitation: Vec::new(),
         };
         for &ci in &bias {
             let (mut cor, mut grav, mut ship) = (Vec::new(), Vec::new(), Vec::new());
@@ -172,15 +192,16 @@ impl LagrangesMethod {
             }
             parts.coriolis.push(Expr::sum_of(cor));
             parts.gravity.push(Expr::sum_of(grav));
-            parts.ship_excitation.push(Expr::sum_of(ship));
+            parts.excitation.push(Expr::sum_of(ship));
         }
-        EquationsOfMotion {
+        Ok(EquationsOfMotion {
             coordinates: self.coordinates.clone(),
             mass_matrix,
             bias,
             parts,
-            forcing: self.forces.clone(),
-        }
+            forcing: self.forces.iter().map(|&f| simplify(f)).collect(),
+            forcing_parts: Default::default(),
+        })
     }
 }
 
@@ -197,4 +218,62 @@ pub fn energy_function(lagrangian: Expr, coordinates: &[DynamicSymbol]) -> Expr 
 /// `1/2`, handy for kinetic energies.
 pub fn half() -> Expr {
     Expr::num(Rational::new(1, 2))
+}
+
+/// The partial derivatives of the residual `r = M q'' + c - f` that a linearization needs,
+/// each entry in normal form: those of `c - f` with respect to q, q', the prescribed motions
+/// (values, rates, accelerations) and the inputs, and those of M with respect to q and the
+/// prescribed values (M depends on nothing else). With q'' from `M q'' = f - c`,
+/// `dr/dz = d(c - f)/dz + (dM/dz) q''` for every variable z.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ResidualJacobians {
+    /// `[i][j]`: d(c_i - f_i)/dq_j.
+    pub q: Vec<Vec<Expr>>,
+    /// `[i][j]`: d(c_i - f_i)/dq_j'.
+    pub q_d: Vec<Vec<Expr>>,
+    /// `[order][i][k]`: d(c_i - f_i)/d(s_k, s_k', s_k'').
+    pub s: [Vec<Vec<Expr>>; 3],
+    /// `[i][k]`: d(c_i - f_i)/du_k.
+    pub u: Vec<Vec<Expr>>,
+    /// `[k][i][j]`: dM_ij/dq_k.
+    pub m_q: Vec<Vec<Vec<Expr>>>,
+    /// `[k][i][j]`: dM_ij/ds_k.
+    pub m_s: Vec<Vec<Vec<Expr>>>,
+}
+
+impl EquationsOfMotion {
+    /// The partial derivatives of the residual for a system with prescribed motions
+    /// `prescribed` and inputs `inputs` (see [`ResidualJacobians`]).
+    pub fn jacobians(&self, prescribed: &[DynamicSymbol], inputs: &[Expr]) -> ResidualJacobians {
+        let r: Vec<Expr> = self
+            .bias
+            .iter()
+            .zip(&self.forcing)
+            .map(|(&c, &f)| c - f)
+            .collect();
+        let by = |vars: &[Expr]| -> Vec<Vec<Expr>> {
+            r.iter()
+                .map(|&ri| vars.iter().map(|&v| simplify(diff(ri, v))).collect())
+                .collect()
+        };
+        let q: Vec<Expr> = self.coordinates.iter().map(|c| c.q).collect();
+        let q_d: Vec<Expr> = self.coordinates.iter().map(|c| c.qd).collect();
+        let s0: Vec<Expr> = prescribed.iter().map(|s| s.q).collect();
+        let s1: Vec<Expr> = prescribed.iter().map(|s| s.qd).collect();
+        let s2: Vec<Expr> = prescribed.iter().map(|s| s.qdd).collect();
+        let of_m = |v: Expr| -> Vec<Vec<Expr>> {
+            self.mass_matrix
+                .iter()
+                .map(|row| row.iter().map(|&m| simplify(diff(m, v))).collect())
+                .collect()
+        };
+        ResidualJacobians {
+            q: by(&q),
+            q_d: by(&q_d),
+            s: [by(&s0), by(&s1), by(&s2)],
+            u: by(inputs),
+            m_q: q.iter().map(|&v| of_m(v)).collect(),
+            m_s: s0.iter().map(|&v| of_m(v)).collect(),
+        }
+    }
 }

@@ -1,8 +1,10 @@
 //! A symbolic engine made for Lagrangian mechanics.
 //!
 //! Expressions ([`Expr`]) are hash-consed and canonical; [`simplify`] brings them to an exact
-//! trigonometric normal form; [`diff`] and [`dt`] differentiate; [`LagrangesMethod`] forms
-//! `M(q, s) q'' + c(q, q', s, s', s'') = f`; [`emit`] writes Rust through `syn`.
+//! trigonometric normal form; [`diff`] and [`dt`] differentiate; a [`System`] declares a
+//! model (energies, forces, dissipation, loads) and [`LagrangesMethod`] forms
+//! `M(q, s) q'' + c(q, q', s, s', s'') = f`; [`emit_crate`] writes a standalone Rust crate of
+//! any set of systems, checked for unbound names before anything is written.
 #![warn(missing_docs)]
 
 mod calculus;
@@ -23,18 +25,27 @@ mod factor;
 mod hash;
 mod kernel;
 mod lagrange;
+mod names;
+mod resolve;
+pub mod runtime;
 mod system;
 
 pub use codegen::{
-    FunctionStats, HEADER, Module, emit_mass_matrix_and_bias, emit_root, emit_system, emit_trig,
+    CrateSpec, FunctionStats, GeneratedCrate, GeneratedFile, Module, emit_common, emit_crate,
+    emit_mass_matrix_and_bias, emit_root, emit_system, emit_trig, header,
 };
 pub use compact::compact;
-pub use emit::{Body, Lowering, OpCount, Output, format_file, lower, tree_ops};
+pub use emit::{Body, Lowering, OpCount, Output, format_file, lower, lower_in, tree_ops};
 pub use factor::horner;
 #[cfg(target_arch = "x86_64")]
 pub use kernel::Avx2;
 pub use kernel::{Baseline, Lanes, sin_cos, sin_cos_n, sin_cos_tokens};
 pub use lagrange::{
-    BiasParts, DynamicSymbol, EquationsOfMotion, LagrangesMethod, energy_function, half,
+    BiasParts, DynamicSymbol, EquationsOfMotion, LagrangesMethod, ResidualJacobians,
+    energy_function, half,
 };
-pub use system::{Coordinate, Input, Parameter, System};
+pub use names::Names;
+pub use system::{
+    Coordinate, ForcingParts, Input, Load, ModelError, Notes, Parameter, Prescribed, System,
+    valid_identifier,
+};

@@ -220,33 +220,61 @@ fn aligned(lhs: &str, e: Expr, per_line: usize) -> String {
     out
 }
 
-/// The Markdown page of one model: coordinates, M entry by entry, c in its parts, f, T, U.
+/// The Markdown page of one model: coordinates, M entry by entry, c in its parts, f in its
+/// parts, the energies and dissipation, and the partial derivatives of the linearization.
 pub fn markdown(sys: &System, eom: &EquationsOfMotion, header: &str) -> String {
     let n = eom.coordinates.len();
     let q: Vec<String> = eom.coordinates.iter().map(|c| latex(c.q)).collect();
+    let s: Vec<String> = sys.prescribed.iter().map(|p| latex(p.symbol.q)).collect();
     let mut md = String::from(header);
     let title = sys.doc.lines().next().unwrap_or_default();
     md.push_str(&format!(
         "# `{}`: equations of motion\n\n{title}\n\n",
         sys.name
     ));
+    let presc = if s.is_empty() {
+        String::new()
+    } else {
+        format!("; prescribed motions $s = ({})$", s.join(", "))
+    };
     md.push_str(&format!(
-        "Coordinates $q = ({})$; ship motion $s = (z, \\phi, \\psi)$ prescribed. The equations \
-         are $M(q, s)\\,\\ddot q + c(q, \\dot q, s, \\dot s, \\ddot s) = f$, row $i$ being the \
-         Euler-Lagrange expression $\\frac{{d}}{{dt}}\\frac{{\\partial L}}{{\\partial \\dot q_i}} \
+        "Coordinates $q = ({}){presc}. The equations are $M\\,\\ddot q + c = f$, row $i$ \
+         being the Euler-Lagrange expression $\\frac{{d}}{{dt}}\\frac{{\\partial L}}{{\\partial \\dot q_i}} \
          - \\frac{{\\partial L}}{{\\partial q_i}}$ of $q_i$, not rescaled. Products of sines and \
          cosines are recombined into functions of angle sums and differences where that is \
          shorter.\n\n",
         q.join(", ")
     ));
+    let list = |items: Vec<String>| items.join(", ");
     md.push_str("Parameters: ");
-    let ps: Vec<String> = sys
-        .parameters
-        .iter()
-        .map(|p| format!("${}$ = {} {}", latex(p.symbol), p.default, p.unit))
-        .collect();
-    md.push_str(&ps.join(", "));
-    md.push_str(".\n\n## Mass matrix\n\n");
+    md.push_str(&list(
+        sys.parameters
+            .iter()
+            .map(|p| format!("${}$ = {} {}", latex(p.symbol), p.default, p.unit))
+            .collect(),
+    ));
+    md.push_str(".\n\n");
+    if !sys.prescribed.is_empty() {
+        md.push_str("Prescribed motions: ");
+        md.push_str(&list(
+            sys.prescribed
+                .iter()
+                .map(|p| format!("${}$ ({}, {})", latex(p.symbol.q), p.doc, p.unit))
+                .collect(),
+        ));
+        md.push_str(".\n\n");
+    }
+    if !sys.inputs.is_empty() {
+        md.push_str("Inputs: ");
+        md.push_str(&list(
+            sys.inputs
+                .iter()
+                .map(|i| format!("${}$ ({}, {})", latex(i.symbol), i.doc, i.unit))
+                .collect(),
+        ));
+        md.push_str(".\n\n");
+    }
+    md.push_str("## Mass matrix\n\n");
     for i in 0..n {
         for j in i..n {
             md.push_str(&aligned(
@@ -257,20 +285,33 @@ pub fn markdown(sys: &System, eom: &EquationsOfMotion, header: &str) -> String {
         }
     }
     md.push_str("\n$M$ is symmetric: $M_{ji} = M_{ij}$.\n");
-    let parts = [
+    let mut parts = vec![
         (
             "Coriolis and centrifugal terms",
             "\\mathrm{cor}",
             &eom.parts.coriolis,
         ),
-        ("Gravity", "\\mathrm{grav}", &eom.parts.gravity),
         (
-            "Ship excitation (vanishes when the ship is still)",
-            "\\mathrm{ship}",
-            &eom.parts.ship_excitation,
+            "Gravity (forces of the potential)",
+            "\\mathrm{grav}",
+            &eom.parts.gravity,
         ),
     ];
-    md.push_str("\n## Bias c, in its parts\n\n$c = c^{\\mathrm{cor}} + c^{\\mathrm{grav}} + c^{\\mathrm{ship}}$.\n");
+    if !sys.prescribed.is_empty() {
+        parts.push((
+            "Excitation by the prescribed motions (vanishes when they stand still)",
+            "\\mathrm{exc}",
+            &eom.parts.excitation,
+        ));
+    }
+    let sum: Vec<String> = parts
+        .iter()
+        .map(|(_, tag, _)| format!("c^{{{tag}}}"))
+        .collect();
+    md.push_str(&format!(
+        "\n## Bias c, in its parts\n\n$c = {}$.\n",
+        sum.join(" + ")
+    ));
     for (title, tag, exprs) in parts {
         md.push_str(&format!("\n### {title}\n\n"));
         for (i, &e) in exprs.iter().enumerate() {
@@ -278,10 +319,110 @@ pub fn markdown(sys: &System, eom: &EquationsOfMotion, header: &str) -> String {
         }
     }
     md.push_str("\n## Generalized forces\n\n");
-    let f: Vec<String> = eom.forcing.iter().map(|&e| latex(e)).collect();
-    md.push_str(&format!("$$\nf = ({})\n$$\n", f.join(",\\ ")));
-    md.push_str("\n## Energies\n\n");
+    let fp = &eom.forcing_parts;
+    let render_column = |v: &[Expr]| -> String {
+        let f: Vec<String> = v.iter().map(|&e| latex(e)).collect();
+        format!("\\left({}\\right)", f.join(",\\ "))
+    };
+    if fp.applied.is_empty() {
+        md.push_str(&format!("$$\nf = {}\n$$\n", render_column(&eom.forcing)));
+    } else {
+        md.push_str(&format!(
+            "$f = f^{{\\mathrm{{app}}}} + f^{{\\mathrm{{dis}}}}$: the applied forces (with the \
+             virtual work of applied loads) and $-\\partial D / \\partial \\dot q$ of the \
+             dissipation function.\n\n$$\nf^{{\\mathrm{{app}}}} = {}\n$$\n$$\nf^{{\\mathrm{{dis}}}} = {}\n$$\n",
+            render_column(&fp.applied),
+            render_column(&fp.dissipation)
+        ));
+    }
+    md.push_str("\n## Energies and dissipation\n\n");
     md.push_str(&aligned("T", simplify(sys.kinetic_energy), 3));
     md.push_str(&aligned("U", simplify(sys.potential_energy), 3));
+    let d = simplify(sys.dissipation);
+    if !d.is_zero() {
+        md.push_str(&aligned("D", d, 3));
+    }
+    md.push_str(&linearization_section(sys, eom));
+    md
+}
+
+/// The non-zero partial derivatives of the residual `r = M q'' + c - f` that the emitted
+/// `jacobians` computes.
+fn linearization_section(sys: &System, eom: &EquationsOfMotion) -> String {
+    let presc: Vec<crate::DynamicSymbol> = sys.prescribed.iter().map(|p| p.symbol).collect();
+    let inputs: Vec<Expr> = sys.inputs.iter().map(|i| i.symbol).collect();
+    let j = eom.jacobians(&presc, &inputs);
+    let mut md = String::from(
+        "\n## Linearization\n\nThe partial derivatives of $c - f$ and of $M$ from which \
+         `jacobians` and `linearization` form the state-space matrices, with \
+         $\\partial r / \\partial z = \\partial (c - f) / \\partial z + (\\partial M / \\partial z)\\, \\ddot q$; \
+         entries not listed are zero.\n",
+    );
+    let q: Vec<Expr> = eom.coordinates.iter().map(|c| c.q).collect();
+    let qd: Vec<Expr> = eom.coordinates.iter().map(|c| c.qd).collect();
+    let block = |md: &mut String, title: &str, rows: &[Vec<Expr>], vars: &[Expr], what: &str| {
+        let mut body = String::new();
+        for (i, row) in rows.iter().enumerate() {
+            for (k, &e) in row.iter().enumerate() {
+                if !e.is_zero() {
+                    let lhs = format!(
+                        "\\frac{{\\partial {what}_{{{}}}}}{{\\partial {}}}",
+                        i + 1,
+                        latex(vars[k])
+                    );
+                    body.push_str(&aligned(&lhs, e, 3));
+                }
+            }
+        }
+        if !body.is_empty() {
+            md.push_str(&format!("\n### {title}\n\n{body}"));
+        }
+    };
+    block(
+        &mut md,
+        "With respect to the coordinates",
+        &j.q,
+        &q,
+        "(c - f)",
+    );
+    block(&mut md, "With respect to the rates", &j.q_d, &qd, "(c - f)");
+    let orders = ["values", "rates", "accelerations"];
+    for (o, rows) in j.s.iter().enumerate() {
+        let vars: Vec<Expr> = presc.iter().map(|p| [p.q, p.qd, p.qdd][o]).collect();
+        block(
+            &mut md,
+            &format!("With respect to the prescribed motions' {}", orders[o]),
+            rows,
+            &vars,
+            "(c - f)",
+        );
+    }
+    block(
+        &mut md,
+        "With respect to the inputs",
+        &j.u,
+        &inputs,
+        "(c - f)",
+    );
+    let mut dm = String::new();
+    let by_var = j.m_q.iter().zip(q.iter().copied());
+    for (m, var) in by_var.chain(j.m_s.iter().zip(presc.iter().map(|p| p.q))) {
+        for (a, row) in m.iter().enumerate() {
+            for (b, &e) in row.iter().enumerate() {
+                if b >= a && !e.is_zero() {
+                    let lhs = format!(
+                        "\\frac{{\\partial M_{{{}{}}}}}{{\\partial {}}}",
+                        a + 1,
+                        b + 1,
+                        latex(var)
+                    );
+                    dm.push_str(&aligned(&lhs, e, 3));
+                }
+            }
+        }
+    }
+    if !dm.is_empty() {
+        md.push_str(&format!("\n### Of the mass matrix\n\n{dm}"));
+    }
     md
 }

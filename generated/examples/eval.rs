@@ -25,7 +25,8 @@
 //! The exit status is 0 when every line was evaluated, 1 when some line was not, and 2 when
 //! reading or writing failed.
 
-use harbor_eom::{EomError, ShipMotion, crane};
+use crane::Prescribed as ShipMotion;
+use harbor_eom::{EomError, crane};
 use nalgebra::Vector3;
 use serde_json::{Map, Value, json};
 use std::io::{self, BufRead, Write};
@@ -183,6 +184,7 @@ pub fn evaluate(line: &str) -> Result<Evaluation, LineError> {
                 .map_or("theta", |(k, _)| k);
             LineError::new(Some(key), e.to_string())
         }
+        other => LineError::new(None, other.to_string()),
     })?;
     Ok(Evaluation { m, c, qdd })
 }

@@ -3,12 +3,89 @@
 //!
 //! The ship moves as prescribed: heave z, roll phi, pitch psi (eq. 4), with T_n^s = Trans(z) Rot(y, psi) Rot(x, phi) (eq. 5). Inertial frame: x forward, y toward the mother ship along the boom, z up, origin on the mean free surface.
 //! The trolley runs along the boom at (x, y, h) in the ship frame (eq. 6); the load hangs at rope length l below it, swayed by theta (longitudinal) and delta (lateral) in the inertial frame (eq. 7). The force f_y drives the trolley.
-use crate::{EomError, ShipMotion};
+use crate::EomError;
 use nalgebra::{Matrix3, Vector3};
 /// The name of this model, as used in errors.
 pub const MODEL: &str = "crane";
+/// Where the mass matrix of this model is singular.
+pub const SINGULAR: &str = "theta = +-90 deg, the load level with the trolley, or a non-positive mass or length";
+/// The constants of the model, in the order of [`Params`].
+pub const PARAMETERS: [crate::Quantity; 6] = [
+    crate::Quantity {
+        name: "m_t",
+        unit: "kg",
+        doc: "Trolley mass m_t",
+    },
+    crate::Quantity {
+        name: "m_p",
+        unit: "kg",
+        doc: "Payload (container) mass m_p",
+    },
+    crate::Quantity {
+        name: "h",
+        unit: "m",
+        doc: "Crane height h above the ship's origin",
+    },
+    crate::Quantity {
+        name: "l",
+        unit: "m",
+        doc: "Rope length l",
+    },
+    crate::Quantity {
+        name: "x",
+        unit: "m",
+        doc: "Gantry position x along the ship's x axis",
+    },
+    crate::Quantity {
+        name: "g",
+        unit: "m/s^2",
+        doc: "Gravitational acceleration g",
+    },
+];
 /// The generalized coordinates q, in order.
-pub const COORDINATES: [&str; 3] = ["y", "theta", "delta"];
+pub const COORDINATES: [crate::Quantity; 3] = [
+    crate::Quantity {
+        name: "y",
+        unit: "m",
+        doc: "Trolley position y along the boom",
+    },
+    crate::Quantity {
+        name: "theta",
+        unit: "rad",
+        doc: "Longitudinal sway angle theta",
+    },
+    crate::Quantity {
+        name: "delta",
+        unit: "rad",
+        doc: "Lateral sway angle delta",
+    },
+];
+/// The prescribed motions, in order.
+pub const PRESCRIBED: [crate::Quantity; 3] = [
+    crate::Quantity {
+        name: "z",
+        unit: "m",
+        doc: "Heave z of the ship, up",
+    },
+    crate::Quantity {
+        name: "phi",
+        unit: "rad",
+        doc: "Roll phi of the ship, about its x axis",
+    },
+    crate::Quantity {
+        name: "psi",
+        unit: "rad",
+        doc: "Pitch psi of the ship, about its y axis",
+    },
+];
+/// The inputs, in order.
+pub const INPUTS: [crate::Quantity; 1] = [
+    crate::Quantity {
+        name: "f_y",
+        unit: "N",
+        doc: "Force f_y on the trolley along the boom",
+    },
+];
 /// The constants of the model.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params {
@@ -37,13 +114,35 @@ impl Default for Params {
         }
     }
 }
+/// The prescribed motion at one instant: heave z (m, up), roll phi (rad, about x), pitch psi (rad, about y), each with its first and second time derivative (SI units, angles in radians). `Default` is the ship still and level.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Prescribed {
+    /// Heave z of the ship, up (m).
+    pub z: f64,
+    /// z': the rate of z (m/s).
+    pub z_d: f64,
+    /// z'': the acceleration of z (m/s^2).
+    pub z_dd: f64,
+    /// Roll phi of the ship, about its x axis (rad).
+    pub phi: f64,
+    /// phi': the rate of phi (rad/s).
+    pub phi_d: f64,
+    /// phi'': the acceleration of phi (rad/s^2).
+    pub phi_dd: f64,
+    /// Pitch psi of the ship, about its y axis (rad).
+    pub psi: f64,
+    /// psi': the rate of psi (rad/s).
+    pub psi_d: f64,
+    /// psi'': the acceleration of psi (rad/s^2).
+    pub psi_dd: f64,
+}
 /// The inputs of the model.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Inputs {
     /// Force f_y on the trolley along the boom (N).
     pub f_y: f64,
 }
-/// The mass matrix M(q, s) of `M q'' + c = f`, q = (y, theta, delta); row i is the Euler-Lagrange expression of q_i (SI units: kg, kg m, kg m^2).
+/// The mass matrix M of `M q'' + c = f`, q = (y, theta, delta), s = (z, phi, psi); row i is the Euler-Lagrange expression of q_i, entry (i, j) the coefficient of q_j''.
 ///
 /// ```text
 /// M11 = m_p + m_t
@@ -56,7 +155,7 @@ pub struct Inputs {
 /// M32 = 0
 /// M33 = l^2*m_p*cos(theta)^2
 /// ```
-pub fn mass_matrix(p: &Params, q: &Vector3<f64>, s: &ShipMotion) -> Matrix3<f64> {
+pub fn mass_matrix(p: &Params, q: &Vector3<f64>, s: &Prescribed) -> Matrix3<f64> {
     #[cfg(target_arch = "x86_64")]
     if let Some(lanes) = crate::trig::Avx2::detect() {
         return unsafe { mass_matrix_avx2(lanes, p, q, s) };
@@ -70,7 +169,7 @@ fn mass_matrix_avx2(
     lanes: crate::trig::Avx2,
     p: &Params,
     q: &Vector3<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> Matrix3<f64> {
     mass_matrix_in(lanes, p, q, s)
 }
@@ -79,7 +178,7 @@ fn mass_matrix_in<L: crate::trig::Lanes>(
     lanes: L,
     p: &Params,
     q: &Vector3<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> Matrix3<f64> {
     let l = p.l;
     let m_p = p.m_p;
@@ -109,7 +208,7 @@ fn mass_matrix_in<L: crate::trig::Lanes>(
         c_theta.powi(2) * l2_m_p,
     )
 }
-/// The bias c(q, q', s, s', s'') of `M q'' + c = f`: everything but the acceleration terms (N for lengths, N m for angles). `bias = coriolis + gravity + ship_excitation`.
+/// The bias c of `M q'' + c = f`: everything but the acceleration terms; c_i has the unit of energy per unit of q_i. `bias = coriolis + gravity + excitation`.
 ///
 /// ```text
 /// c1 = g*m_p*sin(phi)*cos(psi) + g*m_t*sin(phi)*cos(psi) - h*m_p*phi_dd - h*m_p*psi_d^2*sin(phi)*cos(phi) - h*m_t*phi_dd - h*m_t*psi_d^2*sin(phi)*cos(phi) - 2*l*m_p*delta_d*theta_d*sin(theta)*sin(phi)*sin(delta - psi) + l*m_p*delta_d^2*sin(phi)*cos(theta)*cos(delta - psi) - l*m_p*theta_d^2*sin(theta)*cos(phi) + l*m_p*theta_d^2*sin(phi)*cos(theta)*cos(delta - psi) - m_p*x*psi_dd*sin(phi) - m_p*y*phi_d^2 - m_p*y*psi_d^2*sin(phi)^2 + m_p*z_dd*sin(phi)*cos(psi) - m_t*x*psi_dd*sin(phi) - m_t*y*phi_d^2 - m_t*y*psi_d^2*sin(phi)^2 + m_t*z_dd*sin(phi)*cos(psi)
@@ -120,7 +219,7 @@ pub fn bias(
     p: &Params,
     q: &Vector3<f64>,
     q_d: &Vector3<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> Vector3<f64> {
     #[cfg(target_arch = "x86_64")]
     if let Some(lanes) = crate::trig::Avx2::detect() {
@@ -136,7 +235,7 @@ fn bias_avx2(
     p: &Params,
     q: &Vector3<f64>,
     q_d: &Vector3<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> Vector3<f64> {
     bias_in(lanes, p, q, q_d, s)
 }
@@ -146,7 +245,7 @@ fn bias_in<L: crate::trig::Lanes>(
     p: &Params,
     q: &Vector3<f64>,
     q_d: &Vector3<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> Vector3<f64> {
     let g = p.g;
     let h = p.h;
@@ -210,7 +309,7 @@ fn bias_in<L: crate::trig::Lanes>(
                 * c_delta_m_psi) * c_theta * l_m_p,
     )
 }
-/// The part of c quadratic in the generalized velocities (Coriolis and centrifugal terms), at the ship's current attitude.
+/// The part of c with the generalized velocities and no rate or acceleration of a prescribed motion (Coriolis and centrifugal terms).
 ///
 /// ```text
 /// c1 = l*m_p*(-2*delta_d*theta_d*sin(theta)*sin(phi)*sin(delta - psi) + delta_d^2*sin(phi)*cos(theta)*cos(delta - psi) - theta_d^2*sin(theta)*cos(phi) + theta_d^2*sin(phi)*cos(theta)*cos(delta - psi))
@@ -221,7 +320,7 @@ pub fn coriolis(
     p: &Params,
     q: &Vector3<f64>,
     q_d: &Vector3<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> Vector3<f64> {
     #[cfg(target_arch = "x86_64")]
     if let Some(lanes) = crate::trig::Avx2::detect() {
@@ -237,7 +336,7 @@ fn coriolis_avx2(
     p: &Params,
     q: &Vector3<f64>,
     q_d: &Vector3<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> Vector3<f64> {
     coriolis_in(lanes, p, q, q_d, s)
 }
@@ -247,7 +346,7 @@ fn coriolis_in<L: crate::trig::Lanes>(
     p: &Params,
     q: &Vector3<f64>,
     q_d: &Vector3<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> Vector3<f64> {
     let l = p.l;
     let m_p = p.m_p;
@@ -277,14 +376,14 @@ fn coriolis_in<L: crate::trig::Lanes>(
         -2.0 * theta_d * c_theta * l2_m_p * delta_d_s_theta,
     )
 }
-/// The part of c that remains at q' = 0 with the ship still: the weight, in the ship's tilted frame.
+/// The part of c that remains at q' = 0 with the prescribed motions still: the forces of the potential energy.
 ///
 /// ```text
 /// c1 = g*sin(phi)*cos(psi)*(m_p + m_t)
 /// c2 = g*l*m_p*sin(theta)*cos(delta)
 /// c3 = g*l*m_p*sin(delta)*cos(theta)
 /// ```
-pub fn gravity(p: &Params, q: &Vector3<f64>, s: &ShipMotion) -> Vector3<f64> {
+pub fn gravity(p: &Params, q: &Vector3<f64>, s: &Prescribed) -> Vector3<f64> {
     #[cfg(target_arch = "x86_64")]
     if let Some(lanes) = crate::trig::Avx2::detect() {
         return unsafe { gravity_avx2(lanes, p, q, s) };
@@ -298,7 +397,7 @@ fn gravity_avx2(
     lanes: crate::trig::Avx2,
     p: &Params,
     q: &Vector3<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> Vector3<f64> {
     gravity_in(lanes, p, q, s)
 }
@@ -307,7 +406,7 @@ fn gravity_in<L: crate::trig::Lanes>(
     lanes: L,
     p: &Params,
     q: &Vector3<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> Vector3<f64> {
     let g = p.g;
     let l = p.l;
@@ -327,44 +426,44 @@ fn gravity_in<L: crate::trig::Lanes>(
         s_delta * c_theta * m_p_g_l,
     )
 }
-/// The part of c driven by the ship's motion: every term with a rate or acceleration of heave, roll or pitch. It vanishes when the ship is still.
+/// The part of c driven by the ship's motion: every term with a rate or acceleration of a prescribed motion. It vanishes when they stand still.
 ///
 /// ```text
 /// c1 = -h*m_p*phi_dd - h*m_p*psi_d^2*sin(phi)*cos(phi) - h*m_t*phi_dd - h*m_t*psi_d^2*sin(phi)*cos(phi) - m_p*x*psi_dd*sin(phi) - m_p*y*phi_d^2 - m_p*y*psi_d^2*sin(phi)^2 + m_p*z_dd*sin(phi)*cos(psi) - m_t*x*psi_dd*sin(phi) - m_t*y*phi_d^2 - m_t*y*psi_d^2*sin(phi)^2 + m_t*z_dd*sin(phi)*cos(psi)
 /// c2 = l*m_p*(-2*h*phi_d*psi_d*sin(theta)*sin(phi)*sin(delta - psi) - h*phi_d^2*sin(theta)*cos(phi)*cos(delta - psi) + h*phi_d^2*sin(phi)*cos(theta) - h*phi_dd*sin(theta)*sin(phi)*cos(delta - psi) - h*phi_dd*cos(theta)*cos(phi) - h*psi_d^2*sin(theta)*cos(phi)*cos(delta - psi) + h*psi_dd*sin(theta)*sin(delta - psi)*cos(phi) - x*psi_d^2*sin(theta)*sin(delta - psi) - x*psi_dd*sin(theta)*cos(delta - psi) + 2*y*phi_d*psi_d*sin(theta)*sin(delta - psi)*cos(phi) - y*phi_d^2*sin(theta)*sin(phi)*cos(delta - psi) - y*phi_d^2*cos(theta)*cos(phi) + y*phi_dd*sin(theta)*cos(phi)*cos(delta - psi) - y*phi_dd*sin(phi)*cos(theta) - y*psi_d^2*sin(theta)*sin(phi)*cos(delta - psi) + y*psi_dd*sin(theta)*sin(phi)*sin(delta - psi) + 2*y_d*phi_d*sin(theta)*cos(phi)*cos(delta - psi) - 2*y_d*phi_d*sin(phi)*cos(theta) + 2*y_d*psi_d*sin(theta)*sin(phi)*sin(delta - psi) + z_dd*sin(theta)*cos(delta))
 /// c3 = l*m_p*cos(theta)*(2*h*phi_d*psi_d*sin(phi)*cos(delta - psi) - h*phi_d^2*sin(delta - psi)*cos(phi) - h*phi_dd*sin(phi)*sin(delta - psi) - h*psi_d^2*sin(delta - psi)*cos(phi) - h*psi_dd*cos(phi)*cos(delta - psi) + x*psi_d^2*cos(delta - psi) - x*psi_dd*sin(delta - psi) - 2*y*phi_d*psi_d*cos(phi)*cos(delta - psi) - y*phi_d^2*sin(phi)*sin(delta - psi) + y*phi_dd*sin(delta - psi)*cos(phi) - y*psi_d^2*sin(phi)*sin(delta - psi) - y*psi_dd*sin(phi)*cos(delta - psi) + 2*y_d*phi_d*sin(delta - psi)*cos(phi) - 2*y_d*psi_d*sin(phi)*cos(delta - psi) + z_dd*sin(delta))
 /// ```
-pub fn ship_excitation(
+pub fn excitation(
     p: &Params,
     q: &Vector3<f64>,
     q_d: &Vector3<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> Vector3<f64> {
     #[cfg(target_arch = "x86_64")]
     if let Some(lanes) = crate::trig::Avx2::detect() {
-        return unsafe { ship_excitation_avx2(lanes, p, q, q_d, s) };
+        return unsafe { excitation_avx2(lanes, p, q, q_d, s) };
     }
-    ship_excitation_in(crate::trig::Baseline, p, q, q_d, s)
+    excitation_in(crate::trig::Baseline, p, q, q_d, s)
 }
-/// [`ship_excitation`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+/// [`excitation`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn ship_excitation_avx2(
+fn excitation_avx2(
     lanes: crate::trig::Avx2,
     p: &Params,
     q: &Vector3<f64>,
     q_d: &Vector3<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> Vector3<f64> {
-    ship_excitation_in(lanes, p, q, q_d, s)
+    excitation_in(lanes, p, q, q_d, s)
 }
 #[inline(always)]
-fn ship_excitation_in<L: crate::trig::Lanes>(
+fn excitation_in<L: crate::trig::Lanes>(
     lanes: L,
     p: &Params,
     q: &Vector3<f64>,
     q_d: &Vector3<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> Vector3<f64> {
     let h = p.h;
     let l = p.l;
@@ -417,7 +516,7 @@ pub fn mass_matrix_and_bias(
     p: &Params,
     q: &Vector3<f64>,
     q_d: &Vector3<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> (Matrix3<f64>, Vector3<f64>) {
     #[cfg(target_arch = "x86_64")]
     if let Some(lanes) = crate::trig::Avx2::detect() {
@@ -433,7 +532,7 @@ fn mass_matrix_and_bias_avx2(
     p: &Params,
     q: &Vector3<f64>,
     q_d: &Vector3<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> (Matrix3<f64>, Vector3<f64>) {
     mass_matrix_and_bias_in(lanes, p, q, q_d, s)
 }
@@ -443,7 +542,7 @@ fn mass_matrix_and_bias_in<L: crate::trig::Lanes>(
     p: &Params,
     q: &Vector3<f64>,
     q_d: &Vector3<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> (Matrix3<f64>, Vector3<f64>) {
     let g = p.g;
     let h = p.h;
@@ -525,7 +624,7 @@ fn mass_matrix_and_bias_in<L: crate::trig::Lanes>(
         ),
     )
 }
-/// The kinetic energy T of eq. (10), in J, in the inertial frame.
+/// The kinetic energy T. Eq. (10), in J, in the inertial frame.
 ///
 /// ```text
 /// T = -h*l*m_p*delta_d*phi_d*sin(phi)*sin(delta - psi)*cos(theta) - h*l*m_p*delta_d*psi_d*cos(theta)*cos(phi)*cos(delta - psi) - h*l*m_p*theta_d*phi_d*sin(theta)*sin(phi)*cos(delta - psi) - h*l*m_p*theta_d*phi_d*cos(theta)*cos(phi) + h*l*m_p*theta_d*psi_d*sin(theta)*sin(delta - psi)*cos(phi) + h*m_p*x*phi_d*psi_d*sin(phi) + h*m_p*y*psi_d^2*sin(phi)*cos(phi) - h*m_p*y_d*phi_d - h*m_p*phi_d*z_d*sin(phi)*cos(psi) - h*m_p*psi_d*z_d*sin(psi)*cos(phi) + h*m_t*x*phi_d*psi_d*sin(phi) + h*m_t*y*psi_d^2*sin(phi)*cos(phi) - h*m_t*y_d*phi_d - h*m_t*phi_d*z_d*sin(phi)*cos(psi) - h*m_t*psi_d*z_d*sin(psi)*cos(phi) + (1/2)*h^2*m_p*phi_d^2 + (1/2)*h^2*m_p*psi_d^2*cos(phi)^2 + (1/2)*h^2*m_t*phi_d^2 + (1/2)*h^2*m_t*psi_d^2*cos(phi)^2 - l*m_p*x*delta_d*psi_d*sin(delta - psi)*cos(theta) - l*m_p*x*theta_d*psi_d*sin(theta)*cos(delta - psi) + l*m_p*delta_d*y*phi_d*sin(delta - psi)*cos(theta)*cos(phi) - l*m_p*delta_d*y*psi_d*sin(phi)*cos(theta)*cos(delta - psi) + l*m_p*delta_d*y_d*sin(phi)*sin(delta - psi)*cos(theta) + l*m_p*delta_d*z_d*sin(delta)*cos(theta) + l*m_p*theta_d*y*phi_d*sin(theta)*cos(phi)*cos(delta - psi) - l*m_p*theta_d*y*phi_d*sin(phi)*cos(theta) + l*m_p*theta_d*y*psi_d*sin(theta)*sin(phi)*sin(delta - psi) + l*m_p*theta_d*y_d*sin(theta)*sin(phi)*cos(delta - psi) + l*m_p*theta_d*y_d*cos(theta)*cos(phi) + l*m_p*theta_d*z_d*sin(theta)*cos(delta) + (1/2)*l^2*m_p*delta_d^2*cos(theta)^2 + (1/2)*l^2*m_p*theta_d^2 - m_p*x*y*phi_d*psi_d*cos(phi) - m_p*x*y_d*psi_d*sin(phi) - m_p*x*psi_d*z_d*cos(psi) + (1/2)*m_p*x^2*psi_d^2 + m_p*y*phi_d*z_d*cos(phi)*cos(psi) - m_p*y*psi_d*z_d*sin(phi)*sin(psi) + (1/2)*m_p*y^2*phi_d^2 + (1/2)*m_p*y^2*psi_d^2*sin(phi)^2 + m_p*y_d*z_d*sin(phi)*cos(psi) + (1/2)*m_p*y_d^2 + (1/2)*m_p*z_d^2 - m_t*x*y*phi_d*psi_d*cos(phi) - m_t*x*y_d*psi_d*sin(phi) - m_t*x*psi_d*z_d*cos(psi) + (1/2)*m_t*x^2*psi_d^2 + m_t*y*phi_d*z_d*cos(phi)*cos(psi) - m_t*y*psi_d*z_d*sin(phi)*sin(psi) + (1/2)*m_t*y^2*phi_d^2 + (1/2)*m_t*y^2*psi_d^2*sin(phi)^2 + m_t*y_d*z_d*sin(phi)*cos(psi) + (1/2)*m_t*y_d^2 + (1/2)*m_t*z_d^2
@@ -534,7 +633,7 @@ pub fn kinetic_energy(
     p: &Params,
     q: &Vector3<f64>,
     q_d: &Vector3<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> f64 {
     #[cfg(target_arch = "x86_64")]
     if let Some(lanes) = crate::trig::Avx2::detect() {
@@ -550,7 +649,7 @@ fn kinetic_energy_avx2(
     p: &Params,
     q: &Vector3<f64>,
     q_d: &Vector3<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> f64 {
     kinetic_energy_in(lanes, p, q, q_d, s)
 }
@@ -560,7 +659,7 @@ fn kinetic_energy_in<L: crate::trig::Lanes>(
     p: &Params,
     q: &Vector3<f64>,
     q_d: &Vector3<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> f64 {
     let h = p.h;
     let l = p.l;
@@ -616,12 +715,12 @@ fn kinetic_energy_in<L: crate::trig::Lanes>(
                             * s_theta)) + t_9 + t_10 + t_12 + 0.5 * t_13)
         + m_t * (t_9 + t_10 + t_12 + 0.5 * t_13)
 }
-/// The potential energy U of eq. (11), in J, zero at the mean free surface.
+/// The potential energy U. Eq. (11), in J, zero at the mean free surface.
 ///
 /// ```text
 /// U = g*(h*m_p*cos(phi)*cos(psi) + h*m_t*cos(phi)*cos(psi) - l*m_p*cos(delta)*cos(theta) - m_p*x*sin(psi) + m_p*y*sin(phi)*cos(psi) + m_p*z - m_t*x*sin(psi) + m_t*y*sin(phi)*cos(psi) + m_t*z)
 /// ```
-pub fn potential_energy(p: &Params, q: &Vector3<f64>, s: &ShipMotion) -> f64 {
+pub fn potential_energy(p: &Params, q: &Vector3<f64>, s: &Prescribed) -> f64 {
     #[cfg(target_arch = "x86_64")]
     if let Some(lanes) = crate::trig::Avx2::detect() {
         return unsafe { potential_energy_avx2(lanes, p, q, s) };
@@ -635,7 +734,7 @@ fn potential_energy_avx2(
     lanes: crate::trig::Avx2,
     p: &Params,
     q: &Vector3<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> f64 {
     potential_energy_in(lanes, p, q, s)
 }
@@ -644,7 +743,7 @@ fn potential_energy_in<L: crate::trig::Lanes>(
     lanes: L,
     p: &Params,
     q: &Vector3<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> f64 {
     let g = p.g;
     let h = p.h;
@@ -664,7 +763,7 @@ fn potential_energy_in<L: crate::trig::Lanes>(
     let u_1 = (h * c_phi + y * s_phi) * c_psi;
     g * (m_p * (z - l * c_delta * c_theta - u_0 + u_1) + m_t * (z - u_0 + u_1))
 }
-/// The generalized forces f of `M q'' + c = f`.
+/// The generalized forces f of `M q'' + c = f`: the applied forces, the virtual work of the applied loads and -dD/dq' of the dissipation.
 ///
 /// ```text
 /// f1 = f_y
@@ -675,17 +774,316 @@ pub fn generalized_forces(u: &Inputs) -> Vector3<f64> {
     let f_y = u.f_y;
     Vector3::new(f_y, 0.0, 0.0)
 }
+/// The partial derivatives of the residual `M q'' + c - f`, derived symbolically: M, c - f and their derivatives with respect to q, q', the prescribed motions with their rates and accelerations, and the inputs (see [`crate::Jacobians`]); [`linearization`] makes the state-space matrices of them.
+pub fn jacobians(
+    p: &Params,
+    q: &Vector3<f64>,
+    q_d: &Vector3<f64>,
+    s: &Prescribed,
+    u: &Inputs,
+) -> crate::Jacobians {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(lanes) = crate::trig::Avx2::detect() {
+        return unsafe { jacobians_avx2(lanes, p, q, q_d, s, u) };
+    }
+    jacobians_in(crate::trig::Baseline, p, q, q_d, s, u)
+}
+/// [`jacobians`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn jacobians_avx2(
+    lanes: crate::trig::Avx2,
+    p: &Params,
+    q: &Vector3<f64>,
+    q_d: &Vector3<f64>,
+    s: &Prescribed,
+    u: &Inputs,
+) -> crate::Jacobians {
+    jacobians_in(lanes, p, q, q_d, s, u)
+}
+#[inline(always)]
+fn jacobians_in<L: crate::trig::Lanes>(
+    lanes: L,
+    p: &Params,
+    q: &Vector3<f64>,
+    q_d: &Vector3<f64>,
+    s: &Prescribed,
+    u: &Inputs,
+) -> crate::Jacobians {
+    let g = p.g;
+    let h = p.h;
+    let l = p.l;
+    let m_p = p.m_p;
+    let m_t = p.m_t;
+    let x = p.x;
+    let delta = q[2];
+    let delta_d = q_d[2];
+    let theta = q[1];
+    let theta_d = q_d[1];
+    let y = q[0];
+    let y_d = q_d[0];
+    let phi = s.phi;
+    let phi_d = s.phi_d;
+    let phi_dd = s.phi_dd;
+    let psi = s.psi;
+    let psi_d = s.psi_d;
+    let psi_dd = s.psi_dd;
+    let z_dd = s.z_dd;
+    let f_y = u.f_y;
+    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = lanes
+        .sin_cos_n([delta, phi, psi, theta]);
+    let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
+    let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
+    let m11_0 = m_p + m_t;
+    let s_theta_s_phi = s_theta * s_phi;
+    let c_delta_m_psi_s_theta_s_phi = c_delta_m_psi * s_theta_s_phi;
+    let m12_0 = c_delta_m_psi_s_theta_s_phi;
+    let m12_1 = c_theta * c_phi;
+    let m12_2 = m12_0 + m12_1;
+    let l_m_p = l * m_p;
+    let m12_3 = m12_2 * l_m_p;
+    let s_delta_m_psi_c_theta = s_delta_m_psi * c_theta;
+    let s_phi_l_m_p = s_phi * l_m_p;
+    let m13_0 = s_delta_m_psi_c_theta * s_phi_l_m_p;
+    let m22_0 = l.powi(2);
+    let l2_m_p = m22_0 * m_p;
+    let m33_0 = c_theta.powi(2);
+    let r1_0 = h * phi_dd;
+    let r1_1 = theta_d.powi(2);
+    let r1_2 = phi_d.powi(2);
+    let r1_3 = y * r1_2;
+    let c_theta_c_delta_m_psi = c_theta * c_delta_m_psi;
+    let r1_4 = delta_d * c_theta_c_delta_m_psi;
+    let theta_d_s_theta = theta_d * s_theta;
+    let r1_5 = s_delta_m_psi * theta_d_s_theta;
+    let r1_6 = l * (delta_d * (r1_4 - 2.0 * r1_5) + r1_1 * c_theta_c_delta_m_psi);
+    let r1_7 = x * psi_dd;
+    let r1_8 = psi_d.powi(2);
+    let r1_9 = h * c_phi;
+    let r1_10 = y * s_phi;
+    let r1_11 = r1_9 + r1_10;
+    let r1_12 = r1_8 * r1_11;
+    let r1_13 = g + z_dd;
+    let r1_14 = r1_13 * c_psi;
+    let l_s_theta = l * s_theta;
+    let r2_0 = delta_d.powi(2);
+    let l_delta_d2 = l * r2_0;
+    let r2_1 = c_theta * l_delta_d2;
+    let r2_2 = r1_13 * c_delta;
+    let r2_3 = r1_2 + r1_8;
+    let r2_4 = r1_0 + y * r2_3;
+    let r2_5 = r2_4 * s_phi;
+    let r2_6 = -r1_2 - r1_8;
+    let r2_7 = y * phi_dd;
+    let r2_8 = y_d * phi_d;
+    let r2_9 = (h * r2_6 + r2_7 + 2.0 * r2_8) * c_phi - r1_7 - r2_5;
+    let r2_10 = r2_9 * c_delta_m_psi;
+    let r2_11 = x * psi_d;
+    let r2_12 = y_d * s_phi;
+    let r2_13 = h * s_phi;
+    let r2_14 = y * c_phi;
+    let r2_15 = psi_dd * r1_11;
+    let r2_16 = psi_d * (2.0 * r2_12 - r2_11 + phi_d * (2.0 * (r2_14 - r2_13))) + r2_15;
+    let r2_17 = r2_16 * s_delta_m_psi;
+    let r2_18 = r2_13 - r2_14;
+    let r2_19 = phi_d * r2_18;
+    let r2_20 = phi_dd * r1_11;
+    let r3_0 = r1_13 * s_delta;
+    let r3_1 = r2_9 * s_delta_m_psi;
+    let r3_2 = psi_d * (r2_11 - 2.0 * r2_12 + phi_d * (2.0 * (r2_13 - r2_14))) - r2_15;
+    let r3_3 = r3_2 * c_delta_m_psi;
+    let delta_d_theta_d = delta_d * theta_d;
+    let c_theta_l_m_p = c_theta * l_m_p;
+    let rq1_1_0 = r1_2 + r1_8 * s_phi.powi(2);
+    let p24 = delta_d * s_delta_m_psi_c_theta;
+    let rq1_3_0 = delta_d * (p24 + 2.0 * c_delta_m_psi * theta_d_s_theta)
+        + r1_1 * s_delta_m_psi_c_theta;
+    let psi_d_s_delta_m_psi = psi_d * s_delta_m_psi;
+    let rq2_2_0 = r2_14 - r2_13;
+    let rq2_2_1 = phi_d * rq2_2_0;
+    let rq2_3_0 = h * r2_3 - r2_7 - 2.0 * r2_8;
+    let rq2_3_1 = r1_7 + r2_5 + rq2_3_0 * c_phi;
+    let rq2_3_2 = rq2_3_1 * s_delta_m_psi - r3_0 + r2_16 * c_delta_m_psi;
+    let t_s_theta = rq2_3_2 * s_theta;
+    let psi_d_c_delta_m_psi = psi_d * c_delta_m_psi;
+    let s_phi_c_theta = s_phi * c_theta;
+    let c_delta_m_psi_s_phi_c_theta = c_delta_m_psi * s_phi_c_theta;
+    let s_theta_c_phi = s_theta * c_phi;
+    let rqd1_2_0 = c_delta_m_psi_s_phi_c_theta - s_theta_c_phi;
+    let s_delta_m_psi_s_theta_s_phi = s_delta_m_psi * s_theta_s_phi;
+    let rqd2_1_0 = c_delta_m_psi * s_theta_c_phi - s_phi_c_theta;
+    let m_p_c_theta = m_p * c_theta;
+    let l2_s_theta = m22_0 * s_theta;
+    let m_p_c_theta_l2_s_theta = m_p_c_theta * l2_s_theta;
+    let rqd2_3_0 = delta_d * m_p_c_theta_l2_s_theta;
+    let h_t = h * m11_0;
+    let t_s_psi = r1_13 * s_psi;
+    let rs2_2_0 = y_d * c_phi;
+    let rs2_2_1 = phi_d * r1_11;
+    let rs2_2_2 = phi_d * (-r1_9 - r1_10);
+    let rs2_2_3 = rq2_3_0 * s_phi - r2_4 * c_phi;
+    let s_theta_l_m_p = s_theta * l_m_p;
+    let y_phi_d = y * phi_d;
+    let t_s_phi = m11_0 * s_phi;
+    let l_m_p_s_delta_m_psi_c_theta = l_m_p * s_delta_m_psi_c_theta;
+    let mq2_1_2_0 = rqd1_2_0 * l_m_p;
+    let mq2_1_3_0 = l_m_p * s_delta_m_psi_s_theta_s_phi;
+    let mq2_1_3_1 = -mq2_1_3_0;
+    let mq3_1_3_0 = l_m_p * c_delta_m_psi_s_phi_c_theta;
+    let ms2_1_2_0 = rqd2_1_0 * l_m_p;
+    let ms2_1_3_0 = c_phi * l_m_p_s_delta_m_psi_c_theta;
+    let ms3_1_3_0 = -mq3_1_3_0;
+    crate::Jacobians {
+        m: nalgebra::DMatrix::from_row_slice(
+            3,
+            3,
+            &[m11_0, m12_3, m13_0, m12_3, l2_m_p, 0.0, m13_0, 0.0, m33_0 * l2_m_p],
+        ),
+        c_minus_f: nalgebra::DMatrix::from_row_slice(
+                3,
+                1,
+                &[
+                    (m_p * (r1_6 - r1_7 - r1_12 + r1_14) + m_t * (r1_14 - r1_7 - r1_12))
+                        * s_phi - f_y - m_p * (r1_0 + r1_1 * c_phi * l_s_theta + r1_3)
+                        - m_t * (r1_0 + r1_3),
+                    ((r2_1 + r2_2 + r2_10 + r2_17) * s_theta
+                        + (phi_d * (r2_19 - 2.0 * r2_12) - r2_20) * c_theta) * l_m_p,
+                    (r3_0 - 2.0 * l_s_theta * delta_d_theta_d + r3_1 + r3_3)
+                        * c_theta_l_m_p,
+                ],
+            )
+            .column(0)
+            .into_owned(),
+        q: nalgebra::DMatrix::from_row_slice(
+            3,
+            3,
+            &[
+                -m_p * rq1_1_0 - m_t * rq1_1_0,
+                -(r2_0 * c_delta_m_psi_s_theta_s_phi
+                    + theta_d * (2.0 * s_phi * p24 + theta_d * m12_2)) * l_m_p,
+                -rq1_3_0 * s_phi_l_m_p,
+                (((2.0 * phi_d * psi_d_s_delta_m_psi + phi_dd * c_delta_m_psi) * c_phi
+                    + (psi_dd * s_delta_m_psi + r2_6 * c_delta_m_psi) * s_phi) * s_theta
+                    - (r1_2 * c_phi + phi_dd * s_phi) * c_theta) * l_m_p,
+                ((2.0 * r2_1 + r2_2 + r2_10 + r2_17) * c_theta - l_delta_d2
+                    + (phi_d * (2.0 * r2_12 + rq2_2_1) + r2_20) * s_theta) * l_m_p,
+                l_m_p * t_s_theta,
+                ((phi_dd * s_delta_m_psi - 2.0 * phi_d * psi_d_c_delta_m_psi) * c_phi
+                    + (-psi_dd * c_delta_m_psi - r2_3 * s_delta_m_psi) * s_phi)
+                    * c_theta_l_m_p,
+                (2.0 * l * (1.0 - 2.0 * m33_0) * delta_d_theta_d + t_s_theta) * l_m_p,
+                (r2_2 + r2_10 + r2_17) * c_theta_l_m_p,
+            ],
+        ),
+        q_d: nalgebra::DMatrix::from_row_slice(
+            3,
+            3,
+            &[
+                0.0,
+                2.0 * (theta_d * rqd1_2_0 - delta_d * s_delta_m_psi_s_theta_s_phi)
+                    * l_m_p,
+                2.0 * (r1_4 - r1_5) * s_phi_l_m_p,
+                2.0 * (phi_d * rqd2_1_0 + s_theta_s_phi * psi_d_s_delta_m_psi) * l_m_p,
+                0.0,
+                2.0 * rqd2_3_0,
+                2.0 * (phi_d * s_delta_m_psi * c_phi - s_phi * psi_d_c_delta_m_psi)
+                    * c_theta_l_m_p,
+                -2.0 * rqd2_3_0,
+                -2.0 * m22_0 * m_p_c_theta * theta_d_s_theta,
+            ],
+        ),
+        s: [
+            nalgebra::DMatrix::from_row_slice(
+                3,
+                3,
+                &[
+                    0.0,
+                    r1_8 * h_t + r1_1 * l_m_p * s_theta_s_phi
+                        + (m_p * (r1_6 - r1_7 - 2.0 * r1_12 + r1_14)
+                            + m_t * (r1_14 - r1_7 - 2.0 * r1_12)) * c_phi,
+                    (m_p * (l * rq1_3_0 - t_s_psi) - m_t * t_s_psi) * s_phi,
+                    0.0,
+                    ((phi_d * (rs2_2_1 - 2.0 * rs2_2_0) + phi_dd * r2_18) * c_theta
+                        + ((psi_d * (2.0 * (rs2_2_0 + rs2_2_2)) + psi_dd * rq2_2_0)
+                            * s_delta_m_psi + rs2_2_3 * c_delta_m_psi) * s_theta)
+                        * l_m_p,
+                    (r3_1 + r3_3) * s_theta_l_m_p,
+                    0.0,
+                    ((psi_d * (2.0 * (rs2_2_1 - rs2_2_0)) + psi_dd * r2_18)
+                        * c_delta_m_psi + rs2_2_3 * s_delta_m_psi) * c_theta_l_m_p,
+                    (rq2_3_1 * c_delta_m_psi + r3_2 * s_delta_m_psi) * c_theta_l_m_p,
+                ],
+            ),
+            nalgebra::DMatrix::from_row_slice(
+                3,
+                3,
+                &[
+                    0.0,
+                    -2.0 * m11_0 * y_phi_d,
+                    -2.0 * psi_d * (c_phi * h_t + y * t_s_phi) * s_phi,
+                    0.0,
+                    2.0
+                        * ((r2_19 - r2_12) * c_theta
+                            + ((y * psi_d_s_delta_m_psi
+                                + (y_d - h * phi_d) * c_delta_m_psi) * c_phi
+                                - (h * psi_d_s_delta_m_psi + c_delta_m_psi * y_phi_d)
+                                    * s_phi) * s_theta) * l_m_p,
+                    2.0
+                        * ((r2_12 - r2_11 + rq2_2_1) * s_delta_m_psi
+                            - r1_11 * psi_d_c_delta_m_psi) * s_theta_l_m_p,
+                    0.0,
+                    2.0
+                        * (r2_18 * psi_d_c_delta_m_psi
+                            + (rs2_2_0 + rs2_2_2) * s_delta_m_psi) * c_theta_l_m_p,
+                    2.0
+                        * ((r2_11 - r2_12 + r2_19) * c_delta_m_psi
+                            - r1_11 * psi_d_s_delta_m_psi) * c_theta_l_m_p,
+                ],
+            ),
+            nalgebra::DMatrix::from_row_slice(
+                3,
+                3,
+                &[
+                    c_psi * t_s_phi,
+                    -h_t,
+                    -x * t_s_phi,
+                    c_delta * s_theta_l_m_p,
+                    (h * (-m12_0 - m12_1) + y * rqd2_1_0) * l_m_p,
+                    (r1_11 * s_delta_m_psi - x * c_delta_m_psi) * s_theta_l_m_p,
+                    s_delta * c_theta_l_m_p,
+                    rq2_2_0 * l_m_p_s_delta_m_psi_c_theta,
+                    -(x * s_delta_m_psi + r1_11 * c_delta_m_psi) * c_theta_l_m_p,
+                ],
+            ),
+        ],
+        u: nalgebra::DMatrix::from_row_slice(3, 1, &[-1.0, 0.0, 0.0]),
+        m_q: vec![
+            nalgebra::DMatrix::from_row_slice(3, 3, & [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            0.0, 0.0]), nalgebra::DMatrix::from_row_slice(3, 3, & [0.0, mq2_1_2_0,
+            mq2_1_3_1, mq2_1_2_0, 0.0, 0.0, mq2_1_3_1, 0.0, - 2.0 *
+            m_p_c_theta_l2_s_theta]), nalgebra::DMatrix::from_row_slice(3, 3, & [0.0,
+            mq2_1_3_1, mq3_1_3_0, mq2_1_3_1, 0.0, 0.0, mq3_1_3_0, 0.0, 0.0])
+        ],
+        m_s: vec![
+            nalgebra::DMatrix::from_row_slice(3, 3, & [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            0.0, 0.0]), nalgebra::DMatrix::from_row_slice(3, 3, & [0.0, ms2_1_2_0,
+            ms2_1_3_0, ms2_1_2_0, 0.0, 0.0, ms2_1_3_0, 0.0, 0.0]),
+            nalgebra::DMatrix::from_row_slice(3, 3, & [0.0, mq2_1_3_0, ms3_1_3_0,
+            mq2_1_3_0, 0.0, 0.0, ms3_1_3_0, 0.0, 0.0])
+        ],
+    }
+}
 /** The accelerations q'' = (y, theta, delta)'' solving `M q'' = f - c`.
 
- Errors: [`EomError::NonFinite`] naming the first input that is NaN or infinite, [`EomError::SingularMassMatrix`] when M is not positive definite (cos(theta) = 0).*/
+ Errors: [`EomError::NonFinite`] naming the first input that is NaN or infinite, [`EomError::Overflow`] when M, c or f is not finite for finite inputs, [`EomError::SingularMassMatrix`] when M is not positive definite (theta = +-90 deg, the load level with the trolley, or a non-positive mass or length).*/
 pub fn accelerations(
     p: &Params,
     q: &Vector3<f64>,
     q_d: &Vector3<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
     u: &Inputs,
 ) -> Result<Vector3<f64>, EomError> {
-    crate::check_finite(
+    crate::common::check_finite(
         &[
             "m_t",
             "m_p",
@@ -737,5 +1135,354 @@ pub fn accelerations(
     )?;
     let (m, c) = mass_matrix_and_bias(p, q, q_d, s);
     let rhs = generalized_forces(u) - c;
-    crate::solve_mass_matrix(m, rhs, MODEL)
+    crate::common::solve_mass_matrix(m, rhs, MODEL, SINGULAR)
+}
+/// The linearization about the state (q, q') with the prescribed motions and inputs as given: x = (q, q'), x' = A x + B u + E0 s + E1 s' + E2 s'' to first order in the deviations (see [`crate::Linearization`]); the derivatives are those of [`jacobians`], the accelerations solve M q'' = f - c.
+pub fn linearization(
+    p: &Params,
+    q: &Vector3<f64>,
+    q_d: &Vector3<f64>,
+    s: &Prescribed,
+    u: &Inputs,
+) -> Result<crate::Linearization, EomError> {
+    crate::common::check_finite(
+        &[
+            "m_t",
+            "m_p",
+            "h",
+            "l",
+            "x",
+            "g",
+            "y",
+            "y_d",
+            "theta",
+            "theta_d",
+            "delta",
+            "delta_d",
+            "z",
+            "z_d",
+            "z_dd",
+            "phi",
+            "phi_d",
+            "phi_dd",
+            "psi",
+            "psi_d",
+            "psi_dd",
+            "f_y",
+        ],
+        [
+            p.m_t,
+            p.m_p,
+            p.h,
+            p.l,
+            p.x,
+            p.g,
+            q[0],
+            q_d[0],
+            q[1],
+            q_d[1],
+            q[2],
+            q_d[2],
+            s.z,
+            s.z_d,
+            s.z_dd,
+            s.phi,
+            s.phi_d,
+            s.phi_dd,
+            s.psi,
+            s.psi_d,
+            s.psi_dd,
+            u.f_y,
+        ],
+    )?;
+    let j = jacobians(p, q, q_d, s, u);
+    crate::linearize(&j, &[false; 3], MODEL, SINGULAR)
+}
+#[allow(unused_variables)]
+impl crate::Model for Params {
+    fn name(&self) -> &'static str {
+        MODEL
+    }
+    fn parameters(&self) -> &'static [crate::Quantity] {
+        &PARAMETERS
+    }
+    fn coordinates(&self) -> &'static [crate::Quantity] {
+        &COORDINATES
+    }
+    fn prescribed(&self) -> &'static [crate::Quantity] {
+        &PRESCRIBED
+    }
+    fn inputs(&self) -> &'static [crate::Quantity] {
+        &INPUTS
+    }
+    fn singular(&self) -> &'static str {
+        SINGULAR
+    }
+    fn parameter(&self, name: &str) -> Option<f64> {
+        match name {
+            "m_t" => Some(self.m_t),
+            "m_p" => Some(self.m_p),
+            "h" => Some(self.h),
+            "l" => Some(self.l),
+            "x" => Some(self.x),
+            "g" => Some(self.g),
+            _ => None,
+        }
+    }
+    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), EomError> {
+        match name {
+            "m_t" => self.m_t = value,
+            "m_p" => self.m_p = value,
+            "h" => self.h = value,
+            "l" => self.l = value,
+            "x" => self.x = value,
+            "g" => self.g = value,
+            _ => {
+                return Err(EomError::UnknownParameter {
+                    model: MODEL,
+                    name: name.to_string(),
+                });
+            }
+        }
+        Ok(())
+    }
+    fn mass_matrix_and_bias(
+        &self,
+        q: &[f64],
+        q_d: &[f64],
+        s: &[f64],
+        m: &mut [f64],
+        c: &mut [f64],
+    ) -> Result<(), EomError> {
+        let model = MODEL;
+        crate::common::check_len(model, "q", q.len(), 3)?;
+        crate::common::check_len(model, "q_d", q_d.len(), 3)?;
+        crate::common::check_len(model, "s", s.len(), 9)?;
+        crate::common::check_finite_slice(
+            &["m_t", "m_p", "h", "l", "x", "g"],
+            &[self.m_t, self.m_p, self.h, self.l, self.x, self.g],
+        )?;
+        crate::common::check_finite_slice(&["y", "theta", "delta"], q)?;
+        crate::common::check_finite_slice(&["y_d", "theta_d", "delta_d"], q_d)?;
+        crate::common::check_finite_slice(
+            &["z", "z_d", "z_dd", "phi", "phi_d", "phi_dd", "psi", "psi_d", "psi_dd"],
+            s,
+        )?;
+        let q = Vector3::<f64>::from_column_slice(q);
+        let q_d = Vector3::<f64>::from_column_slice(q_d);
+        let s = Prescribed {
+            z: s[0],
+            z_d: s[1],
+            z_dd: s[2],
+            phi: s[3],
+            phi_d: s[4],
+            phi_dd: s[5],
+            psi: s[6],
+            psi_d: s[7],
+            psi_dd: s[8],
+        };
+        crate::common::check_len(MODEL, "m", m.len(), 3 * 3)?;
+        crate::common::check_len(MODEL, "c", c.len(), 3)?;
+        let (mm, cc) = mass_matrix_and_bias(self, &q, &q_d, &s);
+        for i in 0..3 {
+            for j in 0..3 {
+                m[i * 3 + j] = mm[(i, j)];
+            }
+        }
+        c.copy_from_slice(cc.as_slice());
+        crate::common::check_result(m, MODEL, "the mass matrix M")?;
+        crate::common::check_result(c, MODEL, "the bias c")
+    }
+    fn generalized_forces(
+        &self,
+        q: &[f64],
+        q_d: &[f64],
+        s: &[f64],
+        u: &[f64],
+        f: &mut [f64],
+    ) -> Result<(), EomError> {
+        let model = MODEL;
+        crate::common::check_len(model, "q", q.len(), 3)?;
+        crate::common::check_len(model, "q_d", q_d.len(), 3)?;
+        crate::common::check_len(model, "s", s.len(), 9)?;
+        crate::common::check_finite_slice(
+            &["m_t", "m_p", "h", "l", "x", "g"],
+            &[self.m_t, self.m_p, self.h, self.l, self.x, self.g],
+        )?;
+        crate::common::check_finite_slice(&["y", "theta", "delta"], q)?;
+        crate::common::check_finite_slice(&["y_d", "theta_d", "delta_d"], q_d)?;
+        crate::common::check_finite_slice(
+            &["z", "z_d", "z_dd", "phi", "phi_d", "phi_dd", "psi", "psi_d", "psi_dd"],
+            s,
+        )?;
+        let q = Vector3::<f64>::from_column_slice(q);
+        let q_d = Vector3::<f64>::from_column_slice(q_d);
+        let s = Prescribed {
+            z: s[0],
+            z_d: s[1],
+            z_dd: s[2],
+            phi: s[3],
+            phi_d: s[4],
+            phi_dd: s[5],
+            psi: s[6],
+            psi_d: s[7],
+            psi_dd: s[8],
+        };
+        crate::common::check_len(MODEL, "u", u.len(), 1)?;
+        crate::common::check_finite_slice(&["f_y"], u)?;
+        let u = Inputs { f_y: u[0] };
+        crate::common::check_len(MODEL, "f", f.len(), 3)?;
+        let _ = (&q, &q_d);
+        let fv = generalized_forces(&u);
+        f.copy_from_slice(fv.as_slice());
+        crate::common::check_result(f, MODEL, "the generalized forces f")
+    }
+    fn accelerations(
+        &self,
+        q: &[f64],
+        q_d: &[f64],
+        s: &[f64],
+        u: &[f64],
+        q_dd: &mut [f64],
+    ) -> Result<(), EomError> {
+        let model = MODEL;
+        crate::common::check_len(model, "q", q.len(), 3)?;
+        crate::common::check_len(model, "q_d", q_d.len(), 3)?;
+        crate::common::check_len(model, "s", s.len(), 9)?;
+        crate::common::check_finite_slice(
+            &["m_t", "m_p", "h", "l", "x", "g"],
+            &[self.m_t, self.m_p, self.h, self.l, self.x, self.g],
+        )?;
+        crate::common::check_finite_slice(&["y", "theta", "delta"], q)?;
+        crate::common::check_finite_slice(&["y_d", "theta_d", "delta_d"], q_d)?;
+        crate::common::check_finite_slice(
+            &["z", "z_d", "z_dd", "phi", "phi_d", "phi_dd", "psi", "psi_d", "psi_dd"],
+            s,
+        )?;
+        let q = Vector3::<f64>::from_column_slice(q);
+        let q_d = Vector3::<f64>::from_column_slice(q_d);
+        let s = Prescribed {
+            z: s[0],
+            z_d: s[1],
+            z_dd: s[2],
+            phi: s[3],
+            phi_d: s[4],
+            phi_dd: s[5],
+            psi: s[6],
+            psi_d: s[7],
+            psi_dd: s[8],
+        };
+        crate::common::check_len(MODEL, "u", u.len(), 1)?;
+        crate::common::check_finite_slice(&["f_y"], u)?;
+        let u = Inputs { f_y: u[0] };
+        crate::common::check_len(MODEL, "q_dd", q_dd.len(), 3)?;
+        let a = accelerations(self, &q, &q_d, &s, &u)?;
+        q_dd.copy_from_slice(a.as_slice());
+        Ok(())
+    }
+    fn energies(
+        &self,
+        q: &[f64],
+        q_d: &[f64],
+        s: &[f64],
+    ) -> Result<(f64, f64), EomError> {
+        let model = MODEL;
+        crate::common::check_len(model, "q", q.len(), 3)?;
+        crate::common::check_len(model, "q_d", q_d.len(), 3)?;
+        crate::common::check_len(model, "s", s.len(), 9)?;
+        crate::common::check_finite_slice(
+            &["m_t", "m_p", "h", "l", "x", "g"],
+            &[self.m_t, self.m_p, self.h, self.l, self.x, self.g],
+        )?;
+        crate::common::check_finite_slice(&["y", "theta", "delta"], q)?;
+        crate::common::check_finite_slice(&["y_d", "theta_d", "delta_d"], q_d)?;
+        crate::common::check_finite_slice(
+            &["z", "z_d", "z_dd", "phi", "phi_d", "phi_dd", "psi", "psi_d", "psi_dd"],
+            s,
+        )?;
+        let q = Vector3::<f64>::from_column_slice(q);
+        let q_d = Vector3::<f64>::from_column_slice(q_d);
+        let s = Prescribed {
+            z: s[0],
+            z_d: s[1],
+            z_dd: s[2],
+            phi: s[3],
+            phi_d: s[4],
+            phi_dd: s[5],
+            psi: s[6],
+            psi_d: s[7],
+            psi_dd: s[8],
+        };
+        Ok((kinetic_energy(self, &q, &q_d, &s), potential_energy(self, &q, &s)))
+    }
+    fn dissipation(&self, q: &[f64], q_d: &[f64], s: &[f64]) -> Result<f64, EomError> {
+        let model = MODEL;
+        crate::common::check_len(model, "q", q.len(), 3)?;
+        crate::common::check_len(model, "q_d", q_d.len(), 3)?;
+        crate::common::check_len(model, "s", s.len(), 9)?;
+        crate::common::check_finite_slice(
+            &["m_t", "m_p", "h", "l", "x", "g"],
+            &[self.m_t, self.m_p, self.h, self.l, self.x, self.g],
+        )?;
+        crate::common::check_finite_slice(&["y", "theta", "delta"], q)?;
+        crate::common::check_finite_slice(&["y_d", "theta_d", "delta_d"], q_d)?;
+        crate::common::check_finite_slice(
+            &["z", "z_d", "z_dd", "phi", "phi_d", "phi_dd", "psi", "psi_d", "psi_dd"],
+            s,
+        )?;
+        let q = Vector3::<f64>::from_column_slice(q);
+        let q_d = Vector3::<f64>::from_column_slice(q_d);
+        let s = Prescribed {
+            z: s[0],
+            z_d: s[1],
+            z_dd: s[2],
+            phi: s[3],
+            phi_d: s[4],
+            phi_dd: s[5],
+            psi: s[6],
+            psi_d: s[7],
+            psi_dd: s[8],
+        };
+        let _ = (&q, &q_d);
+        Ok(0.0)
+    }
+    fn jacobians(
+        &self,
+        q: &[f64],
+        q_d: &[f64],
+        s: &[f64],
+        u: &[f64],
+    ) -> Result<crate::Jacobians, EomError> {
+        let model = MODEL;
+        crate::common::check_len(model, "q", q.len(), 3)?;
+        crate::common::check_len(model, "q_d", q_d.len(), 3)?;
+        crate::common::check_len(model, "s", s.len(), 9)?;
+        crate::common::check_finite_slice(
+            &["m_t", "m_p", "h", "l", "x", "g"],
+            &[self.m_t, self.m_p, self.h, self.l, self.x, self.g],
+        )?;
+        crate::common::check_finite_slice(&["y", "theta", "delta"], q)?;
+        crate::common::check_finite_slice(&["y_d", "theta_d", "delta_d"], q_d)?;
+        crate::common::check_finite_slice(
+            &["z", "z_d", "z_dd", "phi", "phi_d", "phi_dd", "psi", "psi_d", "psi_dd"],
+            s,
+        )?;
+        let q = Vector3::<f64>::from_column_slice(q);
+        let q_d = Vector3::<f64>::from_column_slice(q_d);
+        let s = Prescribed {
+            z: s[0],
+            z_d: s[1],
+            z_dd: s[2],
+            phi: s[3],
+            phi_d: s[4],
+            phi_dd: s[5],
+            psi: s[6],
+            psi_d: s[7],
+            psi_dd: s[8],
+        };
+        crate::common::check_len(MODEL, "u", u.len(), 1)?;
+        crate::common::check_finite_slice(&["f_y"], u)?;
+        let u = Inputs { f_y: u[0] };
+        Ok(jacobians(self, &q, &q_d, &s, &u))
+    }
 }

@@ -2,12 +2,83 @@
 //! The ship-mounted container crane with the trolley held (braked) at y: q = (theta, delta), as in the paper's experiment (eqs. 14-15).
 //!
 //! The ship moves as prescribed: heave z, roll phi, pitch psi (eq. 4), with T_n^s = Trans(z) Rot(y, psi) Rot(x, phi) (eq. 5). Inertial frame: x forward, y toward the mother ship along the boom, z up, origin on the mean free surface.
-use crate::{EomError, ShipMotion};
+use crate::EomError;
 use nalgebra::{Matrix2, Vector2};
 /// The name of this model, as used in errors.
 pub const MODEL: &str = "crane_held";
+/// Where the mass matrix of this model is singular.
+pub const SINGULAR: &str = "theta = +-90 deg, the load level with the trolley, or a non-positive mass or length";
+/// The constants of the model, in the order of [`Params`].
+pub const PARAMETERS: [crate::Quantity; 7] = [
+    crate::Quantity {
+        name: "m_t",
+        unit: "kg",
+        doc: "Trolley mass m_t",
+    },
+    crate::Quantity {
+        name: "m_p",
+        unit: "kg",
+        doc: "Payload (container) mass m_p",
+    },
+    crate::Quantity {
+        name: "h",
+        unit: "m",
+        doc: "Crane height h above the ship's origin",
+    },
+    crate::Quantity {
+        name: "l",
+        unit: "m",
+        doc: "Rope length l",
+    },
+    crate::Quantity {
+        name: "x",
+        unit: "m",
+        doc: "Gantry position x along the ship's x axis",
+    },
+    crate::Quantity {
+        name: "g",
+        unit: "m/s^2",
+        doc: "Gravitational acceleration g",
+    },
+    crate::Quantity {
+        name: "y",
+        unit: "m",
+        doc: "Held trolley position y along the boom",
+    },
+];
 /// The generalized coordinates q, in order.
-pub const COORDINATES: [&str; 2] = ["theta", "delta"];
+pub const COORDINATES: [crate::Quantity; 2] = [
+    crate::Quantity {
+        name: "theta",
+        unit: "rad",
+        doc: "Longitudinal sway angle theta",
+    },
+    crate::Quantity {
+        name: "delta",
+        unit: "rad",
+        doc: "Lateral sway angle delta",
+    },
+];
+/// The prescribed motions, in order.
+pub const PRESCRIBED: [crate::Quantity; 3] = [
+    crate::Quantity {
+        name: "z",
+        unit: "m",
+        doc: "Heave z of the ship, up",
+    },
+    crate::Quantity {
+        name: "phi",
+        unit: "rad",
+        doc: "Roll phi of the ship, about its x axis",
+    },
+    crate::Quantity {
+        name: "psi",
+        unit: "rad",
+        doc: "Pitch psi of the ship, about its y axis",
+    },
+];
+/// The inputs, in order.
+pub const INPUTS: [crate::Quantity; 0] = [];
 /// The constants of the model.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params {
@@ -39,7 +110,29 @@ impl Default for Params {
         }
     }
 }
-/// The mass matrix M(q, s) of `M q'' + c = f`, q = (theta, delta); row i is the Euler-Lagrange expression of q_i (SI units: kg, kg m, kg m^2).
+/// The prescribed motion at one instant: heave z (m, up), roll phi (rad, about x), pitch psi (rad, about y), each with its first and second time derivative (SI units, angles in radians). `Default` is the ship still and level.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Prescribed {
+    /// Heave z of the ship, up (m).
+    pub z: f64,
+    /// z': the rate of z (m/s).
+    pub z_d: f64,
+    /// z'': the acceleration of z (m/s^2).
+    pub z_dd: f64,
+    /// Roll phi of the ship, about its x axis (rad).
+    pub phi: f64,
+    /// phi': the rate of phi (rad/s).
+    pub phi_d: f64,
+    /// phi'': the acceleration of phi (rad/s^2).
+    pub phi_dd: f64,
+    /// Pitch psi of the ship, about its y axis (rad).
+    pub psi: f64,
+    /// psi': the rate of psi (rad/s).
+    pub psi_d: f64,
+    /// psi'': the acceleration of psi (rad/s^2).
+    pub psi_dd: f64,
+}
+/// The mass matrix M of `M q'' + c = f`, q = (theta, delta), s = (z, phi, psi); row i is the Euler-Lagrange expression of q_i, entry (i, j) the coefficient of q_j''.
 ///
 /// ```text
 /// M11 = l^2*m_p
@@ -47,7 +140,7 @@ impl Default for Params {
 /// M21 = 0
 /// M22 = l^2*m_p*cos(theta)^2
 /// ```
-pub fn mass_matrix(p: &Params, q: &Vector2<f64>, _s: &ShipMotion) -> Matrix2<f64> {
+pub fn mass_matrix(p: &Params, q: &Vector2<f64>, _s: &Prescribed) -> Matrix2<f64> {
     #[cfg(target_arch = "x86_64")]
     if let Some(lanes) = crate::trig::Avx2::detect() {
         return unsafe { mass_matrix_avx2(lanes, p, q, _s) };
@@ -61,7 +154,7 @@ fn mass_matrix_avx2(
     lanes: crate::trig::Avx2,
     p: &Params,
     q: &Vector2<f64>,
-    _s: &ShipMotion,
+    _s: &Prescribed,
 ) -> Matrix2<f64> {
     mass_matrix_in(lanes, p, q, _s)
 }
@@ -70,7 +163,7 @@ fn mass_matrix_in<L: crate::trig::Lanes>(
     lanes: L,
     p: &Params,
     q: &Vector2<f64>,
-    _s: &ShipMotion,
+    _s: &Prescribed,
 ) -> Matrix2<f64> {
     let l = p.l;
     let m_p = p.m_p;
@@ -80,7 +173,7 @@ fn mass_matrix_in<L: crate::trig::Lanes>(
     let l2_m_p = m11_0 * m_p;
     Matrix2::new(l2_m_p, 0.0, 0.0, c_theta.powi(2) * l2_m_p)
 }
-/// The bias c(q, q', s, s', s'') of `M q'' + c = f`: everything but the acceleration terms (N for lengths, N m for angles). `bias = coriolis + gravity + ship_excitation`.
+/// The bias c of `M q'' + c = f`: everything but the acceleration terms; c_i has the unit of energy per unit of q_i. `bias = coriolis + gravity + excitation`.
 ///
 /// ```text
 /// c1 = l*m_p*(g*sin(theta)*cos(delta) - 2*h*phi_d*psi_d*sin(theta)*sin(phi)*sin(delta - psi) - h*phi_d^2*sin(theta)*cos(phi)*cos(delta - psi) + h*phi_d^2*sin(phi)*cos(theta) - h*phi_dd*sin(theta)*sin(phi)*cos(delta - psi) - h*phi_dd*cos(theta)*cos(phi) - h*psi_d^2*sin(theta)*cos(phi)*cos(delta - psi) + h*psi_dd*sin(theta)*sin(delta - psi)*cos(phi) + l*delta_d^2*sin(theta)*cos(theta) - x*psi_d^2*sin(theta)*sin(delta - psi) - x*psi_dd*sin(theta)*cos(delta - psi) + 2*y*phi_d*psi_d*sin(theta)*sin(delta - psi)*cos(phi) - y*phi_d^2*sin(theta)*sin(phi)*cos(delta - psi) - y*phi_d^2*cos(theta)*cos(phi) + y*phi_dd*sin(theta)*cos(phi)*cos(delta - psi) - y*phi_dd*sin(phi)*cos(theta) - y*psi_d^2*sin(theta)*sin(phi)*cos(delta - psi) + y*psi_dd*sin(theta)*sin(phi)*sin(delta - psi) + z_dd*sin(theta)*cos(delta))
@@ -90,7 +183,7 @@ pub fn bias(
     p: &Params,
     q: &Vector2<f64>,
     q_d: &Vector2<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> Vector2<f64> {
     #[cfg(target_arch = "x86_64")]
     if let Some(lanes) = crate::trig::Avx2::detect() {
@@ -106,7 +199,7 @@ fn bias_avx2(
     p: &Params,
     q: &Vector2<f64>,
     q_d: &Vector2<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> Vector2<f64> {
     bias_in(lanes, p, q, q_d, s)
 }
@@ -116,7 +209,7 @@ fn bias_in<L: crate::trig::Lanes>(
     p: &Params,
     q: &Vector2<f64>,
     q_d: &Vector2<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> Vector2<f64> {
     let g = p.g;
     let h = p.h;
@@ -161,7 +254,7 @@ fn bias_in<L: crate::trig::Lanes>(
             * c_theta * l_m_p,
     )
 }
-/// The part of c quadratic in the generalized velocities (Coriolis and centrifugal terms), at the ship's current attitude.
+/// The part of c with the generalized velocities and no rate or acceleration of a prescribed motion (Coriolis and centrifugal terms).
 ///
 /// ```text
 /// c1 = l^2*m_p*delta_d^2*sin(theta)*cos(theta)
@@ -171,7 +264,7 @@ pub fn coriolis(
     p: &Params,
     q: &Vector2<f64>,
     q_d: &Vector2<f64>,
-    _s: &ShipMotion,
+    _s: &Prescribed,
 ) -> Vector2<f64> {
     #[cfg(target_arch = "x86_64")]
     if let Some(lanes) = crate::trig::Avx2::detect() {
@@ -187,7 +280,7 @@ fn coriolis_avx2(
     p: &Params,
     q: &Vector2<f64>,
     q_d: &Vector2<f64>,
-    _s: &ShipMotion,
+    _s: &Prescribed,
 ) -> Vector2<f64> {
     coriolis_in(lanes, p, q, q_d, _s)
 }
@@ -197,7 +290,7 @@ fn coriolis_in<L: crate::trig::Lanes>(
     p: &Params,
     q: &Vector2<f64>,
     q_d: &Vector2<f64>,
-    _s: &ShipMotion,
+    _s: &Prescribed,
 ) -> Vector2<f64> {
     let l = p.l;
     let m_p = p.m_p;
@@ -214,13 +307,13 @@ fn coriolis_in<L: crate::trig::Lanes>(
         -2.0 * delta_d * theta_d * l2_m_p_s_theta_c_theta,
     )
 }
-/// The part of c that remains at q' = 0 with the ship still: the weight, in the ship's tilted frame.
+/// The part of c that remains at q' = 0 with the prescribed motions still: the forces of the potential energy.
 ///
 /// ```text
 /// c1 = g*l*m_p*sin(theta)*cos(delta)
 /// c2 = g*l*m_p*sin(delta)*cos(theta)
 /// ```
-pub fn gravity(p: &Params, q: &Vector2<f64>, _s: &ShipMotion) -> Vector2<f64> {
+pub fn gravity(p: &Params, q: &Vector2<f64>, _s: &Prescribed) -> Vector2<f64> {
     #[cfg(target_arch = "x86_64")]
     if let Some(lanes) = crate::trig::Avx2::detect() {
         return unsafe { gravity_avx2(lanes, p, q, _s) };
@@ -234,7 +327,7 @@ fn gravity_avx2(
     lanes: crate::trig::Avx2,
     p: &Params,
     q: &Vector2<f64>,
-    _s: &ShipMotion,
+    _s: &Prescribed,
 ) -> Vector2<f64> {
     gravity_in(lanes, p, q, _s)
 }
@@ -243,7 +336,7 @@ fn gravity_in<L: crate::trig::Lanes>(
     lanes: L,
     p: &Params,
     q: &Vector2<f64>,
-    _s: &ShipMotion,
+    _s: &Prescribed,
 ) -> Vector2<f64> {
     let g = p.g;
     let l = p.l;
@@ -255,43 +348,43 @@ fn gravity_in<L: crate::trig::Lanes>(
     let m_p_g_l = m_p * g_l;
     Vector2::new(s_theta * c_delta * m_p_g_l, s_delta * c_theta * m_p_g_l)
 }
-/// The part of c driven by the ship's motion: every term with a rate or acceleration of heave, roll or pitch. It vanishes when the ship is still.
+/// The part of c driven by the ship's motion: every term with a rate or acceleration of a prescribed motion. It vanishes when they stand still.
 ///
 /// ```text
 /// c1 = l*m_p*(-2*h*phi_d*psi_d*sin(theta)*sin(phi)*sin(delta - psi) - h*phi_d^2*sin(theta)*cos(phi)*cos(delta - psi) + h*phi_d^2*sin(phi)*cos(theta) - h*phi_dd*sin(theta)*sin(phi)*cos(delta - psi) - h*phi_dd*cos(theta)*cos(phi) - h*psi_d^2*sin(theta)*cos(phi)*cos(delta - psi) + h*psi_dd*sin(theta)*sin(delta - psi)*cos(phi) - x*psi_d^2*sin(theta)*sin(delta - psi) - x*psi_dd*sin(theta)*cos(delta - psi) + 2*y*phi_d*psi_d*sin(theta)*sin(delta - psi)*cos(phi) - y*phi_d^2*sin(theta)*sin(phi)*cos(delta - psi) - y*phi_d^2*cos(theta)*cos(phi) + y*phi_dd*sin(theta)*cos(phi)*cos(delta - psi) - y*phi_dd*sin(phi)*cos(theta) - y*psi_d^2*sin(theta)*sin(phi)*cos(delta - psi) + y*psi_dd*sin(theta)*sin(phi)*sin(delta - psi) + z_dd*sin(theta)*cos(delta))
 /// c2 = l*m_p*cos(theta)*(2*h*phi_d*psi_d*sin(phi)*cos(delta - psi) - h*phi_d^2*sin(delta - psi)*cos(phi) - h*phi_dd*sin(phi)*sin(delta - psi) - h*psi_d^2*sin(delta - psi)*cos(phi) - h*psi_dd*cos(phi)*cos(delta - psi) + x*psi_d^2*cos(delta - psi) - x*psi_dd*sin(delta - psi) - 2*y*phi_d*psi_d*cos(phi)*cos(delta - psi) - y*phi_d^2*sin(phi)*sin(delta - psi) + y*phi_dd*sin(delta - psi)*cos(phi) - y*psi_d^2*sin(phi)*sin(delta - psi) - y*psi_dd*sin(phi)*cos(delta - psi) + z_dd*sin(delta))
 /// ```
-pub fn ship_excitation(
+pub fn excitation(
     p: &Params,
     q: &Vector2<f64>,
     _q_d: &Vector2<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> Vector2<f64> {
     #[cfg(target_arch = "x86_64")]
     if let Some(lanes) = crate::trig::Avx2::detect() {
-        return unsafe { ship_excitation_avx2(lanes, p, q, _q_d, s) };
+        return unsafe { excitation_avx2(lanes, p, q, _q_d, s) };
     }
-    ship_excitation_in(crate::trig::Baseline, p, q, _q_d, s)
+    excitation_in(crate::trig::Baseline, p, q, _q_d, s)
 }
-/// [`ship_excitation`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+/// [`excitation`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn ship_excitation_avx2(
+fn excitation_avx2(
     lanes: crate::trig::Avx2,
     p: &Params,
     q: &Vector2<f64>,
     _q_d: &Vector2<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> Vector2<f64> {
-    ship_excitation_in(lanes, p, q, _q_d, s)
+    excitation_in(lanes, p, q, _q_d, s)
 }
 #[inline(always)]
-fn ship_excitation_in<L: crate::trig::Lanes>(
+fn excitation_in<L: crate::trig::Lanes>(
     lanes: L,
     p: &Params,
     q: &Vector2<f64>,
     _q_d: &Vector2<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> Vector2<f64> {
     let h = p.h;
     let l = p.l;
@@ -337,7 +430,7 @@ pub fn mass_matrix_and_bias(
     p: &Params,
     q: &Vector2<f64>,
     q_d: &Vector2<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> (Matrix2<f64>, Vector2<f64>) {
     #[cfg(target_arch = "x86_64")]
     if let Some(lanes) = crate::trig::Avx2::detect() {
@@ -353,7 +446,7 @@ fn mass_matrix_and_bias_avx2(
     p: &Params,
     q: &Vector2<f64>,
     q_d: &Vector2<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> (Matrix2<f64>, Vector2<f64>) {
     mass_matrix_and_bias_in(lanes, p, q, q_d, s)
 }
@@ -363,7 +456,7 @@ fn mass_matrix_and_bias_in<L: crate::trig::Lanes>(
     p: &Params,
     q: &Vector2<f64>,
     q_d: &Vector2<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> (Matrix2<f64>, Vector2<f64>) {
     let g = p.g;
     let h = p.h;
@@ -414,7 +507,7 @@ fn mass_matrix_and_bias_in<L: crate::trig::Lanes>(
         ),
     )
 }
-/// The kinetic energy T of eq. (10), in J, in the inertial frame.
+/// The kinetic energy T. Eq. (10), in J, in the inertial frame.
 ///
 /// ```text
 /// T = -h*l*m_p*delta_d*phi_d*sin(phi)*sin(delta - psi)*cos(theta) - h*l*m_p*delta_d*psi_d*cos(theta)*cos(phi)*cos(delta - psi) - h*l*m_p*theta_d*phi_d*sin(theta)*sin(phi)*cos(delta - psi) - h*l*m_p*theta_d*phi_d*cos(theta)*cos(phi) + h*l*m_p*theta_d*psi_d*sin(theta)*sin(delta - psi)*cos(phi) + h*m_p*x*phi_d*psi_d*sin(phi) + h*m_p*y*psi_d^2*sin(phi)*cos(phi) - h*m_p*phi_d*z_d*sin(phi)*cos(psi) - h*m_p*psi_d*z_d*sin(psi)*cos(phi) + h*m_t*x*phi_d*psi_d*sin(phi) + h*m_t*y*psi_d^2*sin(phi)*cos(phi) - h*m_t*phi_d*z_d*sin(phi)*cos(psi) - h*m_t*psi_d*z_d*sin(psi)*cos(phi) + (1/2)*h^2*m_p*phi_d^2 + (1/2)*h^2*m_p*psi_d^2*cos(phi)^2 + (1/2)*h^2*m_t*phi_d^2 + (1/2)*h^2*m_t*psi_d^2*cos(phi)^2 - l*m_p*x*delta_d*psi_d*sin(delta - psi)*cos(theta) - l*m_p*x*theta_d*psi_d*sin(theta)*cos(delta - psi) + l*m_p*y*delta_d*phi_d*sin(delta - psi)*cos(theta)*cos(phi) - l*m_p*y*delta_d*psi_d*sin(phi)*cos(theta)*cos(delta - psi) + l*m_p*y*theta_d*phi_d*sin(theta)*cos(phi)*cos(delta - psi) - l*m_p*y*theta_d*phi_d*sin(phi)*cos(theta) + l*m_p*y*theta_d*psi_d*sin(theta)*sin(phi)*sin(delta - psi) + l*m_p*delta_d*z_d*sin(delta)*cos(theta) + l*m_p*theta_d*z_d*sin(theta)*cos(delta) + (1/2)*l^2*m_p*delta_d^2*cos(theta)^2 + (1/2)*l^2*m_p*theta_d^2 - m_p*x*y*phi_d*psi_d*cos(phi) - m_p*x*psi_d*z_d*cos(psi) + (1/2)*m_p*x^2*psi_d^2 + m_p*y*phi_d*z_d*cos(phi)*cos(psi) - m_p*y*psi_d*z_d*sin(phi)*sin(psi) + (1/2)*m_p*y^2*phi_d^2 + (1/2)*m_p*y^2*psi_d^2*sin(phi)^2 + (1/2)*m_p*z_d^2 - m_t*x*y*phi_d*psi_d*cos(phi) - m_t*x*psi_d*z_d*cos(psi) + (1/2)*m_t*x^2*psi_d^2 + m_t*y*phi_d*z_d*cos(phi)*cos(psi) - m_t*y*psi_d*z_d*sin(phi)*sin(psi) + (1/2)*m_t*y^2*phi_d^2 + (1/2)*m_t*y^2*psi_d^2*sin(phi)^2 + (1/2)*m_t*z_d^2
@@ -423,7 +516,7 @@ pub fn kinetic_energy(
     p: &Params,
     q: &Vector2<f64>,
     q_d: &Vector2<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> f64 {
     #[cfg(target_arch = "x86_64")]
     if let Some(lanes) = crate::trig::Avx2::detect() {
@@ -439,7 +532,7 @@ fn kinetic_energy_avx2(
     p: &Params,
     q: &Vector2<f64>,
     q_d: &Vector2<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> f64 {
     kinetic_energy_in(lanes, p, q, q_d, s)
 }
@@ -449,7 +542,7 @@ fn kinetic_energy_in<L: crate::trig::Lanes>(
     p: &Params,
     q: &Vector2<f64>,
     q_d: &Vector2<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> f64 {
     let h = p.h;
     let l = p.l;
@@ -500,12 +593,12 @@ fn kinetic_energy_in<L: crate::trig::Lanes>(
                             + z_d * c_delta) * s_theta)) + t_4 + t_6 + 0.5 * t_7)
         + m_t * (t_4 + t_6 + 0.5 * t_7)
 }
-/// The potential energy U of eq. (11), in J, zero at the mean free surface.
+/// The potential energy U. Eq. (11), in J, zero at the mean free surface.
 ///
 /// ```text
 /// U = g*(h*m_p*cos(phi)*cos(psi) + h*m_t*cos(phi)*cos(psi) - l*m_p*cos(delta)*cos(theta) - m_p*x*sin(psi) + m_p*y*sin(phi)*cos(psi) + m_p*z - m_t*x*sin(psi) + m_t*y*sin(phi)*cos(psi) + m_t*z)
 /// ```
-pub fn potential_energy(p: &Params, q: &Vector2<f64>, s: &ShipMotion) -> f64 {
+pub fn potential_energy(p: &Params, q: &Vector2<f64>, s: &Prescribed) -> f64 {
     #[cfg(target_arch = "x86_64")]
     if let Some(lanes) = crate::trig::Avx2::detect() {
         return unsafe { potential_energy_avx2(lanes, p, q, s) };
@@ -519,7 +612,7 @@ fn potential_energy_avx2(
     lanes: crate::trig::Avx2,
     p: &Params,
     q: &Vector2<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> f64 {
     potential_energy_in(lanes, p, q, s)
 }
@@ -528,7 +621,7 @@ fn potential_energy_in<L: crate::trig::Lanes>(
     lanes: L,
     p: &Params,
     q: &Vector2<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> f64 {
     let g = p.g;
     let h = p.h;
@@ -548,16 +641,239 @@ fn potential_energy_in<L: crate::trig::Lanes>(
     let u_1 = (h * c_phi + y * s_phi) * c_psi;
     g * (m_p * (z - l * c_delta * c_theta - u_0 + u_1) + m_t * (z - u_0 + u_1))
 }
+/// The partial derivatives of the residual `M q'' + c - f`, derived symbolically: M, c - f and their derivatives with respect to q, q', the prescribed motions with their rates and accelerations, and the inputs (see [`crate::Jacobians`]); [`linearization`] makes the state-space matrices of them.
+pub fn jacobians(
+    p: &Params,
+    q: &Vector2<f64>,
+    q_d: &Vector2<f64>,
+    s: &Prescribed,
+) -> crate::Jacobians {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(lanes) = crate::trig::Avx2::detect() {
+        return unsafe { jacobians_avx2(lanes, p, q, q_d, s) };
+    }
+    jacobians_in(crate::trig::Baseline, p, q, q_d, s)
+}
+/// [`jacobians`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn jacobians_avx2(
+    lanes: crate::trig::Avx2,
+    p: &Params,
+    q: &Vector2<f64>,
+    q_d: &Vector2<f64>,
+    s: &Prescribed,
+) -> crate::Jacobians {
+    jacobians_in(lanes, p, q, q_d, s)
+}
+#[inline(always)]
+fn jacobians_in<L: crate::trig::Lanes>(
+    lanes: L,
+    p: &Params,
+    q: &Vector2<f64>,
+    q_d: &Vector2<f64>,
+    s: &Prescribed,
+) -> crate::Jacobians {
+    let g = p.g;
+    let h = p.h;
+    let l = p.l;
+    let m_p = p.m_p;
+    let x = p.x;
+    let y = p.y;
+    let delta = q[1];
+    let delta_d = q_d[1];
+    let theta = q[0];
+    let theta_d = q_d[0];
+    let phi = s.phi;
+    let phi_d = s.phi_d;
+    let phi_dd = s.phi_dd;
+    let psi = s.psi;
+    let psi_d = s.psi_d;
+    let psi_dd = s.psi_dd;
+    let z_dd = s.z_dd;
+    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = lanes
+        .sin_cos_n([delta, phi, psi, theta]);
+    let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
+    let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
+    let m11_0 = l.powi(2);
+    let l2_m_p = m11_0 * m_p;
+    let m22_0 = c_theta.powi(2);
+    let r1_0 = phi_d.powi(2);
+    let r1_1 = r1_0 * s_phi;
+    let r1_2 = phi_dd * c_phi;
+    let r1_3 = r1_1 - r1_2;
+    let r1_4 = phi_dd * s_phi;
+    let r1_5 = r1_0 * c_phi + r1_4;
+    let r1_6 = y * r1_5;
+    let r1_7 = delta_d.powi(2);
+    let l_delta_d2 = l * r1_7;
+    let r1_8 = c_theta * l_delta_d2;
+    let r1_9 = g + z_dd;
+    let r1_10 = r1_9 * c_delta;
+    let r1_11 = psi_d.powi(2);
+    let r1_12 = r1_0 + r1_11;
+    let r1_13 = r1_12 * c_phi;
+    let r1_14 = x * psi_dd;
+    let r1_15 = h * (-r1_4 - r1_13) - r1_14 + y * (r1_2 + (-r1_0 - r1_11) * s_phi);
+    let r1_16 = r1_15 * c_delta_m_psi;
+    let r1_17 = x * psi_d;
+    let r1_18 = h * s_phi;
+    let r1_19 = y * c_phi;
+    let r1_20 = h * c_phi;
+    let r1_21 = y * s_phi;
+    let r1_22 = r1_20 + r1_21;
+    let r1_23 = psi_dd * r1_22;
+    let r1_24 = psi_d * (phi_d * (2.0 * (r1_19 - r1_18)) - r1_17) + r1_23;
+    let r1_25 = r1_24 * s_delta_m_psi;
+    let l_m_p = l * m_p;
+    let r2_0 = r1_9 * s_delta;
+    let r2_1 = r1_15 * s_delta_m_psi;
+    let r2_2 = psi_d * (r1_17 + phi_d * (2.0 * (r1_18 - r1_19))) - r1_23;
+    let r2_3 = r2_2 * c_delta_m_psi;
+    let l_delta_d = l * delta_d;
+    let theta_d_l_delta_d = theta_d * l_delta_d;
+    let c_theta_l_m_p = c_theta * l_m_p;
+    let rq1_2_0 = r1_4 + r1_13;
+    let rq1_2_1 = r1_12 * s_phi - r1_2;
+    let rq1_2_2 = h * rq1_2_0 + r1_14 + y * rq1_2_1;
+    let rq1_2_3 = rq1_2_2 * s_delta_m_psi - r2_0 + r1_24 * c_delta_m_psi;
+    let t_s_theta = rq1_2_3 * s_theta;
+    let m_p_c_theta = m_p * c_theta;
+    let l2_s_theta = m11_0 * s_theta;
+    let m_p_c_theta_l2_s_theta = m_p_c_theta * l2_s_theta;
+    let rqd1_2_0 = delta_d * m_p_c_theta_l2_s_theta;
+    let phi_d_psi_d = phi_d * psi_d;
+    let rs1_2_0 = c_phi * phi_d_psi_d;
+    let rs1_2_1 = psi_dd * s_phi;
+    let rs1_2_2 = s_phi * phi_d_psi_d;
+    let rs1_2_3 = psi_dd * c_phi;
+    let rs1_2_4 = h * rq1_2_1 - y * rq1_2_0;
+    let s_theta_l_m_p = s_theta * l_m_p;
+    let s_theta_c_delta_m_psi = s_theta * c_delta_m_psi;
+    let rsd1_2_0 = c_phi * s_theta_c_delta_m_psi;
+    let rsd1_2_1 = s_phi * c_theta;
+    let rsd1_2_2 = s_phi * s_theta_c_delta_m_psi;
+    let rsd1_2_3 = c_theta * c_phi;
+    let rsd1_2_4 = r1_19 - r1_18;
+    let t_s_delta_m_psi = rsd1_2_4 * s_delta_m_psi;
+    let rsd1_3_0 = x * s_delta_m_psi;
+    let rsd1_3_1 = r1_22 * c_delta_m_psi;
+    let phi_d_s_delta_m_psi = phi_d * s_delta_m_psi;
+    let psi_d_c_delta_m_psi = psi_d * c_delta_m_psi;
+    let rsd2_3_0 = x * c_delta_m_psi;
+    crate::Jacobians {
+        m: nalgebra::DMatrix::from_row_slice(2, 2, &[l2_m_p, 0.0, 0.0, m22_0 * l2_m_p]),
+        c_minus_f: nalgebra::DMatrix::from_row_slice(
+                2,
+                1,
+                &[
+                    ((h * r1_3 - r1_6) * c_theta
+                        + (r1_8 + r1_10 + r1_16 + r1_25) * s_theta) * l_m_p,
+                    (r2_0 - 2.0 * s_theta * theta_d_l_delta_d + r2_1 + r2_3)
+                        * c_theta_l_m_p,
+                ],
+            )
+            .column(0)
+            .into_owned(),
+        q: nalgebra::DMatrix::from_row_slice(
+            2,
+            2,
+            &[
+                ((h * (r1_2 - r1_1) + r1_6) * s_theta - l_delta_d2
+                    + (2.0 * r1_8 + r1_10 + r1_16 + r1_25) * c_theta) * l_m_p,
+                l_m_p * t_s_theta,
+                (2.0 * (1.0 - 2.0 * m22_0) * theta_d_l_delta_d + t_s_theta) * l_m_p,
+                (r1_10 + r1_16 + r1_25) * c_theta_l_m_p,
+            ],
+        ),
+        q_d: nalgebra::DMatrix::from_row_slice(
+            2,
+            2,
+            &[
+                0.0,
+                2.0 * rqd1_2_0,
+                -2.0 * rqd1_2_0,
+                -2.0 * theta_d * m_p_c_theta_l2_s_theta,
+            ],
+        ),
+        s: [
+            nalgebra::DMatrix::from_row_slice(
+                2,
+                3,
+                &[
+                    0.0,
+                    ((h * r1_5 + y * r1_3) * c_theta
+                        + ((h * (-2.0 * rs1_2_0 - rs1_2_1)
+                            + y * (rs1_2_3 - 2.0 * rs1_2_2)) * s_delta_m_psi
+                            + rs1_2_4 * c_delta_m_psi) * s_theta) * l_m_p,
+                    (r2_1 + r2_3) * s_theta_l_m_p,
+                    0.0,
+                    ((h * (2.0 * rs1_2_0 + rs1_2_1) + y * (2.0 * rs1_2_2 - rs1_2_3))
+                        * c_delta_m_psi + rs1_2_4 * s_delta_m_psi) * c_theta_l_m_p,
+                    (rq1_2_2 * c_delta_m_psi + r2_2 * s_delta_m_psi) * c_theta_l_m_p,
+                ],
+            ),
+            nalgebra::DMatrix::from_row_slice(
+                2,
+                3,
+                &[
+                    0.0,
+                    2.0
+                        * (phi_d
+                            * (h * (rsd1_2_1 - rsd1_2_0) - y * (rsd1_2_2 + rsd1_2_3))
+                            + psi_d * s_theta * t_s_delta_m_psi) * l_m_p,
+                    2.0
+                        * (rsd1_2_4 * phi_d_s_delta_m_psi
+                            + psi_d * (-rsd1_3_0 - rsd1_3_1)) * s_theta_l_m_p,
+                    0.0,
+                    2.0
+                        * (h
+                            * (s_phi * psi_d_c_delta_m_psi - c_phi * phi_d_s_delta_m_psi)
+                            - y
+                                * (s_phi * phi_d_s_delta_m_psi
+                                    + c_phi * psi_d_c_delta_m_psi)) * c_theta_l_m_p,
+                    2.0
+                        * (phi_d * (r1_18 - r1_19) * c_delta_m_psi
+                            + psi_d * (rsd2_3_0 + (-r1_20 - r1_21) * s_delta_m_psi))
+                        * c_theta_l_m_p,
+                ],
+            ),
+            nalgebra::DMatrix::from_row_slice(
+                2,
+                3,
+                &[
+                    c_delta * s_theta_l_m_p,
+                    (h * (-rsd1_2_2 - rsd1_2_3) + y * (rsd1_2_0 - rsd1_2_1)) * l_m_p,
+                    (r1_22 * s_delta_m_psi - rsd2_3_0) * s_theta_l_m_p,
+                    s_delta * c_theta_l_m_p,
+                    t_s_delta_m_psi * c_theta_l_m_p,
+                    -(rsd1_3_0 + rsd1_3_1) * c_theta_l_m_p,
+                ],
+            ),
+        ],
+        u: nalgebra::DMatrix::zeros(2, 0),
+        m_q: vec![
+            nalgebra::DMatrix::from_row_slice(2, 2, & [0.0, 0.0, 0.0, - 2.0 *
+            m_p_c_theta_l2_s_theta]), nalgebra::DMatrix::from_row_slice(2, 2, & [0.0,
+            0.0, 0.0, 0.0])
+        ],
+        m_s: vec![
+            nalgebra::DMatrix::from_row_slice(2, 2, & [0.0, 0.0, 0.0, 0.0]),
+            nalgebra::DMatrix::from_row_slice(2, 2, & [0.0, 0.0, 0.0, 0.0]),
+            nalgebra::DMatrix::from_row_slice(2, 2, & [0.0, 0.0, 0.0, 0.0])
+        ],
+    }
+}
 /** The accelerations q'' = (theta, delta)'' solving `M q'' = f - c`.
 
- Errors: [`EomError::NonFinite`] naming the first input that is NaN or infinite, [`EomError::SingularMassMatrix`] when M is not positive definite (cos(theta) = 0).*/
+ Errors: [`EomError::NonFinite`] naming the first input that is NaN or infinite, [`EomError::Overflow`] when M, c or f is not finite for finite inputs, [`EomError::SingularMassMatrix`] when M is not positive definite (theta = +-90 deg, the load level with the trolley, or a non-positive mass or length).*/
 pub fn accelerations(
     p: &Params,
     q: &Vector2<f64>,
     q_d: &Vector2<f64>,
-    s: &ShipMotion,
+    s: &Prescribed,
 ) -> Result<Vector2<f64>, EomError> {
-    crate::check_finite(
+    crate::common::check_finite(
         &[
             "m_t",
             "m_p",
@@ -605,5 +921,347 @@ pub fn accelerations(
     )?;
     let (m, c) = mass_matrix_and_bias(p, q, q_d, s);
     let rhs = -c;
-    crate::solve_mass_matrix(m, rhs, MODEL)
+    crate::common::solve_mass_matrix(m, rhs, MODEL, SINGULAR)
+}
+/// The linearization about the state (q, q') with the prescribed motions and inputs as given: x = (q, q'), x' = A x + B u + E0 s + E1 s' + E2 s'' to first order in the deviations (see [`crate::Linearization`]); the derivatives are those of [`jacobians`], the accelerations solve M q'' = f - c.
+pub fn linearization(
+    p: &Params,
+    q: &Vector2<f64>,
+    q_d: &Vector2<f64>,
+    s: &Prescribed,
+) -> Result<crate::Linearization, EomError> {
+    crate::common::check_finite(
+        &[
+            "m_t",
+            "m_p",
+            "h",
+            "l",
+            "x",
+            "g",
+            "y",
+            "theta",
+            "theta_d",
+            "delta",
+            "delta_d",
+            "z",
+            "z_d",
+            "z_dd",
+            "phi",
+            "phi_d",
+            "phi_dd",
+            "psi",
+            "psi_d",
+            "psi_dd",
+        ],
+        [
+            p.m_t,
+            p.m_p,
+            p.h,
+            p.l,
+            p.x,
+            p.g,
+            p.y,
+            q[0],
+            q_d[0],
+            q[1],
+            q_d[1],
+            s.z,
+            s.z_d,
+            s.z_dd,
+            s.phi,
+            s.phi_d,
+            s.phi_dd,
+            s.psi,
+            s.psi_d,
+            s.psi_dd,
+        ],
+    )?;
+    let j = jacobians(p, q, q_d, s);
+    crate::linearize(&j, &[false; 2], MODEL, SINGULAR)
+}
+#[allow(unused_variables)]
+impl crate::Model for Params {
+    fn name(&self) -> &'static str {
+        MODEL
+    }
+    fn parameters(&self) -> &'static [crate::Quantity] {
+        &PARAMETERS
+    }
+    fn coordinates(&self) -> &'static [crate::Quantity] {
+        &COORDINATES
+    }
+    fn prescribed(&self) -> &'static [crate::Quantity] {
+        &PRESCRIBED
+    }
+    fn inputs(&self) -> &'static [crate::Quantity] {
+        &INPUTS
+    }
+    fn singular(&self) -> &'static str {
+        SINGULAR
+    }
+    fn parameter(&self, name: &str) -> Option<f64> {
+        match name {
+            "m_t" => Some(self.m_t),
+            "m_p" => Some(self.m_p),
+            "h" => Some(self.h),
+            "l" => Some(self.l),
+            "x" => Some(self.x),
+            "g" => Some(self.g),
+            "y" => Some(self.y),
+            _ => None,
+        }
+    }
+    fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), EomError> {
+        match name {
+            "m_t" => self.m_t = value,
+            "m_p" => self.m_p = value,
+            "h" => self.h = value,
+            "l" => self.l = value,
+            "x" => self.x = value,
+            "g" => self.g = value,
+            "y" => self.y = value,
+            _ => {
+                return Err(EomError::UnknownParameter {
+                    model: MODEL,
+                    name: name.to_string(),
+                });
+            }
+        }
+        Ok(())
+    }
+    fn mass_matrix_and_bias(
+        &self,
+        q: &[f64],
+        q_d: &[f64],
+        s: &[f64],
+        m: &mut [f64],
+        c: &mut [f64],
+    ) -> Result<(), EomError> {
+        let model = MODEL;
+        crate::common::check_len(model, "q", q.len(), 2)?;
+        crate::common::check_len(model, "q_d", q_d.len(), 2)?;
+        crate::common::check_len(model, "s", s.len(), 9)?;
+        crate::common::check_finite_slice(
+            &["m_t", "m_p", "h", "l", "x", "g", "y"],
+            &[self.m_t, self.m_p, self.h, self.l, self.x, self.g, self.y],
+        )?;
+        crate::common::check_finite_slice(&["theta", "delta"], q)?;
+        crate::common::check_finite_slice(&["theta_d", "delta_d"], q_d)?;
+        crate::common::check_finite_slice(
+            &["z", "z_d", "z_dd", "phi", "phi_d", "phi_dd", "psi", "psi_d", "psi_dd"],
+            s,
+        )?;
+        let q = Vector2::<f64>::from_column_slice(q);
+        let q_d = Vector2::<f64>::from_column_slice(q_d);
+        let s = Prescribed {
+            z: s[0],
+            z_d: s[1],
+            z_dd: s[2],
+            phi: s[3],
+            phi_d: s[4],
+            phi_dd: s[5],
+            psi: s[6],
+            psi_d: s[7],
+            psi_dd: s[8],
+        };
+        crate::common::check_len(MODEL, "m", m.len(), 2 * 2)?;
+        crate::common::check_len(MODEL, "c", c.len(), 2)?;
+        let (mm, cc) = mass_matrix_and_bias(self, &q, &q_d, &s);
+        for i in 0..2 {
+            for j in 0..2 {
+                m[i * 2 + j] = mm[(i, j)];
+            }
+        }
+        c.copy_from_slice(cc.as_slice());
+        crate::common::check_result(m, MODEL, "the mass matrix M")?;
+        crate::common::check_result(c, MODEL, "the bias c")
+    }
+    fn generalized_forces(
+        &self,
+        q: &[f64],
+        q_d: &[f64],
+        s: &[f64],
+        u: &[f64],
+        f: &mut [f64],
+    ) -> Result<(), EomError> {
+        let model = MODEL;
+        crate::common::check_len(model, "q", q.len(), 2)?;
+        crate::common::check_len(model, "q_d", q_d.len(), 2)?;
+        crate::common::check_len(model, "s", s.len(), 9)?;
+        crate::common::check_finite_slice(
+            &["m_t", "m_p", "h", "l", "x", "g", "y"],
+            &[self.m_t, self.m_p, self.h, self.l, self.x, self.g, self.y],
+        )?;
+        crate::common::check_finite_slice(&["theta", "delta"], q)?;
+        crate::common::check_finite_slice(&["theta_d", "delta_d"], q_d)?;
+        crate::common::check_finite_slice(
+            &["z", "z_d", "z_dd", "phi", "phi_d", "phi_dd", "psi", "psi_d", "psi_dd"],
+            s,
+        )?;
+        let q = Vector2::<f64>::from_column_slice(q);
+        let q_d = Vector2::<f64>::from_column_slice(q_d);
+        let s = Prescribed {
+            z: s[0],
+            z_d: s[1],
+            z_dd: s[2],
+            phi: s[3],
+            phi_d: s[4],
+            phi_dd: s[5],
+            psi: s[6],
+            psi_d: s[7],
+            psi_dd: s[8],
+        };
+        crate::common::check_len(MODEL, "u", u.len(), 0)?;
+        crate::common::check_finite_slice(&[], u)?;
+        crate::common::check_len(MODEL, "f", f.len(), 2)?;
+        let _ = (&q, &q_d);
+        f.fill(0.0);
+        crate::common::check_result(f, MODEL, "the generalized forces f")
+    }
+    fn accelerations(
+        &self,
+        q: &[f64],
+        q_d: &[f64],
+        s: &[f64],
+        u: &[f64],
+        q_dd: &mut [f64],
+    ) -> Result<(), EomError> {
+        let model = MODEL;
+        crate::common::check_len(model, "q", q.len(), 2)?;
+        crate::common::check_len(model, "q_d", q_d.len(), 2)?;
+        crate::common::check_len(model, "s", s.len(), 9)?;
+        crate::common::check_finite_slice(
+            &["m_t", "m_p", "h", "l", "x", "g", "y"],
+            &[self.m_t, self.m_p, self.h, self.l, self.x, self.g, self.y],
+        )?;
+        crate::common::check_finite_slice(&["theta", "delta"], q)?;
+        crate::common::check_finite_slice(&["theta_d", "delta_d"], q_d)?;
+        crate::common::check_finite_slice(
+            &["z", "z_d", "z_dd", "phi", "phi_d", "phi_dd", "psi", "psi_d", "psi_dd"],
+            s,
+        )?;
+        let q = Vector2::<f64>::from_column_slice(q);
+        let q_d = Vector2::<f64>::from_column_slice(q_d);
+        let s = Prescribed {
+            z: s[0],
+            z_d: s[1],
+            z_dd: s[2],
+            phi: s[3],
+            phi_d: s[4],
+            phi_dd: s[5],
+            psi: s[6],
+            psi_d: s[7],
+            psi_dd: s[8],
+        };
+        crate::common::check_len(MODEL, "u", u.len(), 0)?;
+        crate::common::check_finite_slice(&[], u)?;
+        crate::common::check_len(MODEL, "q_dd", q_dd.len(), 2)?;
+        let a = accelerations(self, &q, &q_d, &s)?;
+        q_dd.copy_from_slice(a.as_slice());
+        Ok(())
+    }
+    fn energies(
+        &self,
+        q: &[f64],
+        q_d: &[f64],
+        s: &[f64],
+    ) -> Result<(f64, f64), EomError> {
+        let model = MODEL;
+        crate::common::check_len(model, "q", q.len(), 2)?;
+        crate::common::check_len(model, "q_d", q_d.len(), 2)?;
+        crate::common::check_len(model, "s", s.len(), 9)?;
+        crate::common::check_finite_slice(
+            &["m_t", "m_p", "h", "l", "x", "g", "y"],
+            &[self.m_t, self.m_p, self.h, self.l, self.x, self.g, self.y],
+        )?;
+        crate::common::check_finite_slice(&["theta", "delta"], q)?;
+        crate::common::check_finite_slice(&["theta_d", "delta_d"], q_d)?;
+        crate::common::check_finite_slice(
+            &["z", "z_d", "z_dd", "phi", "phi_d", "phi_dd", "psi", "psi_d", "psi_dd"],
+            s,
+        )?;
+        let q = Vector2::<f64>::from_column_slice(q);
+        let q_d = Vector2::<f64>::from_column_slice(q_d);
+        let s = Prescribed {
+            z: s[0],
+            z_d: s[1],
+            z_dd: s[2],
+            phi: s[3],
+            phi_d: s[4],
+            phi_dd: s[5],
+            psi: s[6],
+            psi_d: s[7],
+            psi_dd: s[8],
+        };
+        Ok((kinetic_energy(self, &q, &q_d, &s), potential_energy(self, &q, &s)))
+    }
+    fn dissipation(&self, q: &[f64], q_d: &[f64], s: &[f64]) -> Result<f64, EomError> {
+        let model = MODEL;
+        crate::common::check_len(model, "q", q.len(), 2)?;
+        crate::common::check_len(model, "q_d", q_d.len(), 2)?;
+        crate::common::check_len(model, "s", s.len(), 9)?;
+        crate::common::check_finite_slice(
+            &["m_t", "m_p", "h", "l", "x", "g", "y"],
+            &[self.m_t, self.m_p, self.h, self.l, self.x, self.g, self.y],
+        )?;
+        crate::common::check_finite_slice(&["theta", "delta"], q)?;
+        crate::common::check_finite_slice(&["theta_d", "delta_d"], q_d)?;
+        crate::common::check_finite_slice(
+            &["z", "z_d", "z_dd", "phi", "phi_d", "phi_dd", "psi", "psi_d", "psi_dd"],
+            s,
+        )?;
+        let q = Vector2::<f64>::from_column_slice(q);
+        let q_d = Vector2::<f64>::from_column_slice(q_d);
+        let s = Prescribed {
+            z: s[0],
+            z_d: s[1],
+            z_dd: s[2],
+            phi: s[3],
+            phi_d: s[4],
+            phi_dd: s[5],
+            psi: s[6],
+            psi_d: s[7],
+            psi_dd: s[8],
+        };
+        let _ = (&q, &q_d);
+        Ok(0.0)
+    }
+    fn jacobians(
+        &self,
+        q: &[f64],
+        q_d: &[f64],
+        s: &[f64],
+        u: &[f64],
+    ) -> Result<crate::Jacobians, EomError> {
+        let model = MODEL;
+        crate::common::check_len(model, "q", q.len(), 2)?;
+        crate::common::check_len(model, "q_d", q_d.len(), 2)?;
+        crate::common::check_len(model, "s", s.len(), 9)?;
+        crate::common::check_finite_slice(
+            &["m_t", "m_p", "h", "l", "x", "g", "y"],
+            &[self.m_t, self.m_p, self.h, self.l, self.x, self.g, self.y],
+        )?;
+        crate::common::check_finite_slice(&["theta", "delta"], q)?;
+        crate::common::check_finite_slice(&["theta_d", "delta_d"], q_d)?;
+        crate::common::check_finite_slice(
+            &["z", "z_d", "z_dd", "phi", "phi_d", "phi_dd", "psi", "psi_d", "psi_dd"],
+            s,
+        )?;
+        let q = Vector2::<f64>::from_column_slice(q);
+        let q_d = Vector2::<f64>::from_column_slice(q_d);
+        let s = Prescribed {
+            z: s[0],
+            z_d: s[1],
+            z_dd: s[2],
+            phi: s[3],
+            phi_d: s[4],
+            phi_dd: s[5],
+            psi: s[6],
+            psi_d: s[7],
+            psi_dd: s[8],
+        };
+        crate::common::check_len(MODEL, "u", u.len(), 0)?;
+        crate::common::check_finite_slice(&[], u)?;
+        Ok(jacobians(self, &q, &q_d, &s))
+    }
 }

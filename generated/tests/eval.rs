@@ -4,7 +4,8 @@
 #[allow(dead_code)] // the example's `main`
 mod eval;
 
-use harbor_eom::{ShipMotion, crane};
+use crane::Prescribed as ShipMotion;
+use harbor_eom::crane;
 use nalgebra::{Matrix3, Vector3};
 use serde_json::{Value, json};
 

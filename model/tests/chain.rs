@@ -4,8 +4,12 @@ use derive::{DynamicSymbol, Expr, simplify, subs};
 
 #[test]
 fn one_link_is_the_papers_crane() {
-    let crane = model::crane().equations_of_motion();
-    let chain = model::chain(1).equations_of_motion();
+    let crane = model::crane()
+        .equations_of_motion()
+        .expect("the model derives");
+    let chain = model::chain(1)
+        .equations_of_motion()
+        .expect("the model derives");
     // Rename theta_1, delta_1 (and their rates and accelerations) to theta, delta.
     let mut map: Vec<(Expr, Expr)> = Vec::new();
     for (from, to) in [("theta_1", "theta"), ("delta_1", "delta")] {
@@ -26,7 +30,9 @@ fn one_link_is_the_papers_crane() {
 
 #[test]
 fn chain_mass_matrix_is_symmetric() {
-    let eom = model::chain(3).equations_of_motion();
+    let eom = model::chain(3)
+        .equations_of_motion()
+        .expect("the model derives");
     let n = eom.mass_matrix.len();
     assert_eq!(n, 7);
     for i in 0..n {

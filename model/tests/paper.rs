@@ -24,7 +24,7 @@ fn paper_mass_matrix() -> [[Expr; 3]; 3] {
 
 #[test]
 fn mass_matrix_equals_the_papers_exactly() {
-    let eom = crane().equations_of_motion();
+    let eom = crane().equations_of_motion().expect("the model derives");
     let paper = paper_mass_matrix();
     for i in 0..3 {
         for j in 0..3 {
@@ -43,7 +43,9 @@ fn mass_matrix_equals_the_papers_exactly() {
 
 #[test]
 fn held_trolley_mass_matrix_is_the_lower_block() {
-    let eom = crane_held().equations_of_motion();
+    let eom = crane_held()
+        .equations_of_motion()
+        .expect("the model derives");
     let paper = paper_mass_matrix();
     for i in 0..2 {
         for j in 0..2 {
@@ -55,11 +57,11 @@ fn held_trolley_mass_matrix_is_the_lower_block() {
 #[test]
 fn bias_parts_add_up_and_classify() {
     for sys in [crane(), crane_held()] {
-        let eom = sys.equations_of_motion();
+        let eom = sys.equations_of_motion().expect("the model derives");
         for i in 0..eom.bias.len() {
             let p = &eom.parts;
             assert_eq!(
-                simplify(p.coriolis[i] + p.gravity[i] + p.ship_excitation[i]),
+                simplify(p.coriolis[i] + p.gravity[i] + p.excitation[i]),
                 eom.bias[i]
             );
             // Gravity is linear in g; the Coriolis part is quadratic in the rates.
@@ -73,7 +75,7 @@ fn bias_parts_add_up_and_classify() {
 #[test]
 fn the_static_load_hangs_plumb_in_calm_water() {
     // Ship level and still, load hanging straight down: no generalized force but f_y's.
-    let eom = crane().equations_of_motion();
+    let eom = crane().equations_of_motion().expect("the model derives");
     let s = Symbols::new();
     let zero_ship = [s.phi.q, s.psi.q];
     for i in 0..3 {

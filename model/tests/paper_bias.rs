@@ -22,7 +22,7 @@
 use std::collections::HashMap;
 
 use derive::{DynamicSymbol, Expr, LagrangesMethod, Rational, diff, eval, half, simplify, subs};
-use model::{Symbols, crane, rope, trolley_position, velocity};
+use model::{Symbols, crane, rope, t_ns, trolley_position, velocity};
 use nalgebra::{Matrix3, Vector3};
 
 // ---- the symbols ----------------------------------------------------------------------
@@ -708,7 +708,7 @@ impl State {
 fn rows_are_scaled_as_noted() {
     // Eq. (14) as printed: m_p(...) y'' + m_p l theta'' + c2 = 0: our row is l times it.
     // Eq. (13) and (15) are printed unscaled (their M11 and M33 are ours).
-    let eom = crane().equations_of_motion();
+    let eom = crane().equations_of_motion().expect("the model derives");
     let s = Sym::new();
     let printed_m22 = s.m_p * s.l;
     let printed_m21 = s.m_p * (s.sphi() * s.sth() * s.cdp() + s.cphi() * s.cth());
@@ -725,7 +725,7 @@ fn rows_are_scaled_as_noted() {
 
 #[test]
 fn matching_terms_are_terms_of_ours() {
-    let eom = crane().equations_of_motion();
+    let eom = crane().equations_of_motion().expect("the model derives");
     let s = Sym::new();
     for (i, row) in rows(&s).iter().enumerate() {
         for term in &row.terms {
@@ -754,7 +754,7 @@ fn matching_terms_are_terms_of_ours() {
 #[test]
 fn fixed_terms_add_up_to_our_rows_exactly() {
     // Nothing of ours is missing from the print, and nothing printed is left unexplained.
-    let eom = crane().equations_of_motion();
+    let eom = crane().equations_of_motion().expect("the model derives");
     let s = Sym::new();
     for (i, row) in rows(&s).iter().enumerate() {
         let fixed: Expr = row.terms.iter().map(|t| t.ours(&s)).sum();
@@ -788,7 +788,7 @@ fn every_difference_has_the_wrong_units() {
 /// The crane with a rope of length l(t): the model's kinematics with l prescribed.
 fn rope_rate_part_of_a_varying_rope(s: &Sym) -> Vec<Expr> {
     let sy = Symbols::new();
-    let p_t = trolley_position(&sy, s.y.q);
+    let p_t = trolley_position(&t_ns(&sy), sy.x, s.y.q, sy.h);
     let p_l = p_t + rope(s.l_t.q, s.th.q, s.de.q);
     let (v_t, v_l) = (velocity(&p_t), velocity(&p_l));
     let kinetic = half() * s.m_t * v_t.dot(&v_t) + half() * s.m_p * v_l.dot(&v_l);
@@ -798,7 +798,8 @@ fn rope_rate_part_of_a_varying_rope(s: &Sym) -> Vec<Expr> {
         &[s.y, s.th, s.de],
         &[Expr::input("f_y"), Expr::ZERO, Expr::ZERO],
     )
-    .form_lagranges_equations();
+    .form_lagranges_equations()
+    .expect("the crane derives");
     eom.bias
         .iter()
         .map(|&c| {
@@ -858,7 +859,7 @@ fn calm_water_contradictions(s: &Sym, row: &Row) -> Vec<usize> {
 
 #[test]
 fn calm_water_is_the_pendulum_on_a_cart() {
-    let eom = crane().equations_of_motion();
+    let eom = crane().equations_of_motion().expect("the model derives");
     let s = Sym::new();
     let pendulum = pendulum_on_a_cart(&s);
     let mut contradicting = Vec::new();
@@ -897,7 +898,7 @@ fn calm_water_is_the_pendulum_on_a_cart() {
 
 #[test]
 fn ours_agree_with_the_numerical_oracle_and_each_difference_moves_off_it() {
-    let eom = crane().equations_of_motion();
+    let eom = crane().equations_of_motion().expect("the model derives");
     let s = Sym::new();
     for seed in [0, 1, 2, 3, 4, 5] {
         let st = if seed == 0 {
@@ -932,7 +933,7 @@ fn ours_agree_with_the_numerical_oracle_and_each_difference_moves_off_it() {
 #[test]
 fn the_documented_rows() {
     // docs/paper-errata.md quotes these: (ours = oracle, the printed row scaled as ours).
-    let eom = crane().equations_of_motion();
+    let eom = crane().equations_of_motion().expect("the model derives");
     let s = Sym::new();
     let st = State::documented();
     let expected = [
@@ -959,7 +960,7 @@ fn the_documented_rows() {
 /// Prints the figures of the tables in docs/paper-errata.md.
 #[test]
 fn errata_table() {
-    let eom = crane().equations_of_motion();
+    let eom = crane().equations_of_motion().expect("the model derives");
     let s = Sym::new();
     let st = State::documented();
     println!("state: q = {:?}, q' = {:?}", st.q, st.qd);

@@ -16,7 +16,7 @@ struct Derived {
 
 fn derive_chain(k: usize) -> Derived {
     let sys = model::chain(k);
-    let eom = sys.equations_of_motion();
+    let eom = sys.equations_of_motion().expect("the chain derives");
     Derived {
         m: eom.mass_matrix,
         c: eom.bias,

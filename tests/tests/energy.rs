@@ -12,7 +12,8 @@
 
 mod support;
 
-use harbor_eom::{ShipMotion, crane, crane_held};
+use crane::Prescribed as ShipMotion;
+use harbor_eom::{crane, crane_held};
 use harbor_tests::integrate::Tableau;
 use harbor_tests::ship::SineShip;
 use harbor_tests::{Crane, ShipState};
@@ -50,7 +51,7 @@ fn corrupted<const PART: usize, const ROW: usize, const EDIT: u8>(
     let mut parts = [
         crane::coriolis(p, q, qd, s),
         crane::gravity(p, q, s),
-        crane::ship_excitation(p, q, qd, s),
+        crane::excitation(p, q, qd, s),
     ];
     parts[PART][ROW] *= match EDIT {
         DROP => 0.0,
@@ -136,7 +137,7 @@ fn held_calm_water_energy_is_conserved() {
         |_, y| {
             let q = Vector2::new(y[0], y[1]);
             let qd = Vector2::new(y[2], y[3]);
-            let a = crane_held::accelerations(&p, &q, &qd, &s).expect("regular state");
+            let a = crane_held::accelerations(&p, &q, &qd, &held_s(&s)).expect("regular state");
             DVector::from_vec(vec![qd[0], qd[1], a[0], a[1]])
         },
         0.0,

@@ -4,7 +4,8 @@
 
 mod support;
 
-use harbor_eom::{EomError, ShipMotion, crane, crane_held};
+use crane::Prescribed as ShipMotion;
+use harbor_eom::{EomError, crane, crane_held};
 use harbor_tests::Crane;
 use nalgebra::{DVector, Matrix3, Vector2, Vector3};
 use proptest::prelude::*;
@@ -52,8 +53,8 @@ fn held_residual_matches_oracle() {
     let strategy = (held_params(), state2(), ship());
     runner
         .run(&strategy, |(p, (q, qd, qdd), s)| {
-            let gen_r =
-                crane_held::mass_matrix(&p, &q, &s) * qdd + crane_held::bias(&p, &q, &qd, &s);
+            let gen_r = crane_held::mass_matrix(&p, &q, &held_s(&s)) * qdd
+                + crane_held::bias(&p, &q, &qd, &held_s(&s));
             let o = held_oracle(&p);
             let (q, qd, qdd) = (dv2(&q), dv2(&qd), dv2(&qdd));
             let ss = ship_state(&s);
@@ -76,7 +77,7 @@ fn held_residual_matches_oracle() {
 
 #[test]
 fn parts_of_c_match_oracle() {
-    // gravity = c at q' = 0, ship still; coriolis = the rest at ship still; ship_excitation =
+    // gravity = c at q' = 0, ship still; coriolis = the rest at ship still; excitation =
     // what the ship's rates add.
     sweep(300, |c| {
         let o = oracle(&c.p);
@@ -96,8 +97,8 @@ fn parts_of_c_match_oracle() {
                 &still_ship - &at_rest,
             ),
             (
-                "ship_excitation",
-                crane::ship_excitation(&c.p, &c.q, &c.q_d, &c.s),
+                "excitation",
+                crane::excitation(&c.p, &c.q, &c.q_d, &c.s),
                 &moving - &still_ship,
             ),
         ];
@@ -146,7 +147,7 @@ fn bias_is_the_sum_of_its_parts() {
         let parts = [
             crane::coriolis(p, q, qd, s),
             crane::gravity(p, q, s),
-            crane::ship_excitation(p, q, qd, s),
+            crane::excitation(p, q, qd, s),
         ];
         let units = rounding_units(
             &crane::bias(p, q, qd, s),
@@ -160,7 +161,7 @@ fn bias_is_the_sum_of_its_parts() {
         );
         Ok(units)
     });
-    println!("bias vs coriolis + gravity + ship_excitation: worst {worst:.1} eps");
+    println!("bias vs coriolis + gravity + excitation: worst {worst:.1} eps");
 }
 
 #[test]
@@ -185,13 +186,13 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(300))]
 
     #[test]
-    fn ship_excitation_vanishes_on_a_still_ship(c in case()) {
+    fn excitation_vanishes_on_a_still_ship(c in case()) {
         let s = still(&c.s);
-        prop_assert_eq!(crane::ship_excitation(&c.p, &c.q, &c.q_d, &s), Vector3::zeros());
+        prop_assert_eq!(crane::excitation(&c.p, &c.q, &c.q_d, &s), Vector3::zeros());
         let s = ShipMotion { z: c.s.z, phi: c.s.phi, psi: c.s.psi, ..ShipMotion::default() };
         let hp = held(&c.p, c.q[0]);
         let (q2, qd2) = (Vector2::new(c.q[1], c.q[2]), Vector2::new(c.q_d[1], c.q_d[2]));
-        prop_assert_eq!(crane_held::ship_excitation(&hp, &q2, &qd2, &s), Vector2::zeros());
+        prop_assert_eq!(crane_held::excitation(&hp, &q2, &qd2, &held_s(&s)), Vector2::zeros());
     }
 
     #[test]
@@ -222,9 +223,9 @@ proptest! {
     fn held_accelerations_solve_the_equations(
         p in held_params(), (q, qd, _) in state2(), s in ship()
     ) {
-        let a = crane_held::accelerations(&p, &q, &qd, &s).expect("regular state");
-        let m = crane_held::mass_matrix(&p, &q, &s);
-        let rhs = -crane_held::bias(&p, &q, &qd, &s);
+        let a = crane_held::accelerations(&p, &q, &qd, &held_s(&s)).expect("regular state");
+        let m = crane_held::mass_matrix(&p, &q, &held_s(&s));
+        let rhs = -crane_held::bias(&p, &q, &qd, &held_s(&s));
         let scale = m.abs() * a.abs() + rhs.abs();
         for i in 0..2 {
             prop_assert!((m * a - rhs)[i].abs() <= 1e-13 * scale[i], "row {}", i);
@@ -243,7 +244,7 @@ proptest! {
             Vector2::new(c.q_d[1], c.q_d[2]),
             Vector2::new(c.q_dd[1], c.q_dd[2]),
         );
-        let h = crane_held::mass_matrix(&hp, &q2, &c.s) * qdd2 + crane_held::bias(&hp, &q2, &qd2, &c.s);
+        let h = crane_held::mass_matrix(&hp, &q2, &held_s(&c.s)) * qdd2 + crane_held::bias(&hp, &q2, &qd2, &held_s(&c.s));
         for i in 0..2 {
             prop_assert!((free[i + 1] - h[i]).abs() <= 1e-12 * (free[i + 1].abs() + h[i].abs()) + 1e-9);
         }
@@ -301,9 +302,9 @@ proptest! {
         prop_assert!(rounding_units(&b, &b1, &[]) <= ROUNDING_UNITS, "{b:?} vs {b1:?}");
         let hp = held(&c.p, c.q[0]);
         let (q2, qd2) = (Vector2::new(c.q[1], c.q[2]), Vector2::new(c.q_d[1], c.q_d[2]));
-        let (m, b) = crane_held::mass_matrix_and_bias(&hp, &q2, &qd2, &c.s);
-        prop_assert_eq!(m, crane_held::mass_matrix(&hp, &q2, &c.s));
-        let b1 = crane_held::bias(&hp, &q2, &qd2, &c.s);
+        let (m, b) = crane_held::mass_matrix_and_bias(&hp, &q2, &qd2, &held_s(&c.s));
+        prop_assert_eq!(m, crane_held::mass_matrix(&hp, &q2, &held_s(&c.s)));
+        let b1 = crane_held::bias(&hp, &q2, &qd2, &held_s(&c.s));
         prop_assert!((b - b1).amax() <= ROUNDING_UNITS * f64::EPSILON * (b.amax() + b1.amax()), "{b:?} vs {b1:?}");
     }
 
@@ -324,7 +325,7 @@ proptest! {
     fn held_mass_matrix_is_symmetric_positive_definite(
         p in held_params(), (q, _, _) in state2(), s in ship()
     ) {
-        check_spd(&crane_held::mass_matrix(&p, &q, &s))?;
+        check_spd(&crane_held::mass_matrix(&p, &q, &held_s(&s)))?;
     }
 }
 
@@ -387,7 +388,7 @@ proptest! {
                     let hp = held(&b.p, b.q[0]);
                     let q2 = Vector2::new(b.q[1], b.q[2]);
                     let qd2 = Vector2::new(b.q_d[1], b.q_d[2]);
-                    let got = crane_held::accelerations(&hp, &q2, &qd2, &b.s);
+                    let got = crane_held::accelerations(&hp, &q2, &qd2, &held_s(&b.s));
                     prop_assert!(
                         matches!(got, Err(EomError::NonFinite { name: n, value }) if n == name && same_value(value, bad)),
                         "held, {} = {}: got {:?}", name, bad, got
@@ -398,7 +399,7 @@ proptest! {
         let mut hp = held(&c.p, c.q[0]);
         hp.y = f64::NAN;
         let q2 = Vector2::new(c.q[1], c.q[2]);
-        let got = crane_held::accelerations(&hp, &q2, &q2, &c.s);
+        let got = crane_held::accelerations(&hp, &q2, &q2, &held_s(&c.s));
         prop_assert!(matches!(got, Err(EomError::NonFinite { name: "y", .. })), "held y: {:?}", got);
     }
 
@@ -407,10 +408,10 @@ proptest! {
         let theta = if sign { std::f64::consts::FRAC_PI_2 } else { -std::f64::consts::FRAC_PI_2 };
         let q = Vector3::new(c.q[0], theta, c.q[2]);
         let got = crane::accelerations(&c.p, &q, &c.q_d, &c.s, &c.u);
-        prop_assert!(matches!(got, Err(EomError::SingularMassMatrix { model: "crane" })), "{:?}", got);
+        prop_assert!(matches!(got, Err(EomError::SingularMassMatrix { model: "crane", .. })), "{:?}", got);
         let hp = held(&c.p, c.q[0]);
-        let got = crane_held::accelerations(&hp, &Vector2::new(theta, c.q[2]), &Vector2::new(c.q_d[1], c.q_d[2]), &c.s);
-        prop_assert!(matches!(got, Err(EomError::SingularMassMatrix { model: "crane_held" })), "{:?}", got);
+        let got = crane_held::accelerations(&hp, &Vector2::new(theta, c.q[2]), &Vector2::new(c.q_d[1], c.q_d[2]), &held_s(&c.s));
+        prop_assert!(matches!(got, Err(EomError::SingularMassMatrix { model: "crane_held", .. })), "{:?}", got);
     }
 
     #[test]
@@ -435,7 +436,10 @@ fn errors_display_their_cause() {
         value: f64::NAN,
     };
     assert!(e.to_string().contains("theta"), "{e}");
-    let e = EomError::SingularMassMatrix { model: "crane" };
+    let e = EomError::SingularMassMatrix {
+        model: "crane",
+        condition: crane::SINGULAR,
+    };
     assert!(e.to_string().contains("crane"), "{e}");
     let _: &dyn std::error::Error = &e;
 }
@@ -486,7 +490,7 @@ fn corruptions() -> Vec<Corruption> {
             m: crane::mass_matrix(&c.p, &c.q, &c.s),
             coriolis: crane::coriolis(&c.p, &c.q, &c.q_d, &c.s),
             gravity: crane::gravity(&c.p, &c.q, &c.s),
-            excitation: crane::ship_excitation(&c.p, &c.q, &c.q_d, &c.s),
+            excitation: crane::excitation(&c.p, &c.q, &c.q_d, &c.s),
             f: crane::generalized_forces(&c.u),
         };
         edit(&mut p);

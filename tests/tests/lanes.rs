@@ -64,11 +64,8 @@ fn digests() -> BTreeMap<&'static str, u64> {
             crane::gravity(p, q, s).iter().copied().collect(),
         );
         add(
-            "crane::ship_excitation",
-            crane::ship_excitation(p, q, qd, s)
-                .iter()
-                .copied()
-                .collect(),
+            "crane::excitation",
+            crane::excitation(p, q, qd, s).iter().copied().collect(),
         );
         let (m, b) = crane::mass_matrix_and_bias(p, q, qd, s);
         add(
@@ -87,6 +84,7 @@ fn digests() -> BTreeMap<&'static str, u64> {
         add("crane::accelerations", a.iter().copied().collect());
 
         let (p, (q, qd, _), s) = held.new_tree(&mut runner).expect("held case").current();
+        let s = held_s(&s);
         let (p, q, qd, s) = (&p, &q, &qd, &s);
         add(
             "crane_held::mass_matrix",

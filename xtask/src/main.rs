@@ -22,7 +22,7 @@ fn chain(root: &Path, args: &[String]) -> Result<PathBuf, String> {
         [flag, dir] if flag == "--out" => PathBuf::from(dir),
         other => return Err(format!("chain: unexpected arguments {other:?}")),
     };
-    for f in generate_chain_crate(k) {
+    for f in generate_chain_crate(k).map_err(|e| e.to_string())? {
         let path = out.join(&f.path);
         if let Some(parent) = path.parent() {
             std::fs::create_dir_all(parent)
@@ -50,7 +50,13 @@ fn main() -> ExitCode {
     let root = project_root();
     match args.first().map(String::as_str) {
         Some("regen") if args.len() == 1 => {
-            let g = generate(&model::all());
+            let g = match generate(&model::all()) {
+                Ok(g) => g,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::FAILURE;
+                }
+            };
             match write_files(&root, &g.files) {
                 Ok(changed) if changed.is_empty() => {
                     println!("generated/ is up to date ({} files)", g.files.len());
@@ -69,7 +75,13 @@ fn main() -> ExitCode {
             }
         }
         Some("check") if args.len() == 1 => {
-            let g = generate(&model::all());
+            let g = match generate(&model::all()) {
+                Ok(g) => g,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::FAILURE;
+                }
+            };
             let stale = stale_files(&root, &g.files);
             if stale.is_empty() {
                 println!("generated/ is up to date ({} files)", g.files.len());
@@ -84,7 +96,13 @@ fn main() -> ExitCode {
             }
         }
         Some("stats") if args.len() == 1 => {
-            let g = generate(&model::all());
+            let g = match generate(&model::all()) {
+                Ok(g) => g,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::FAILURE;
+                }
+            };
             println!(
                 "{:<12} {:<18} {:>10} {:>10} {:>8} {:>6}",
                 "model", "function", "ops before", "ops after", "sin/cos", "lines"

@@ -4,7 +4,8 @@
 use super::run::CraneEquations;
 use crate::config::Crane;
 use crate::ship::MotionSample;
-use harbor_eom::{ShipMotion, crane, crane_held};
+use crane::Prescribed as ShipMotion;
+use harbor_eom::{crane, crane_held};
 use nalgebra::{Vector2, Vector3};
 
 /// The paper's crane with the parameters of a scenario.
@@ -80,11 +81,22 @@ impl CraneEquations for GeneratedCrane {
             g: p.g,
             y,
         };
+        let s = ship_motion(ship);
         crane_held::accelerations(
             &held,
             &Vector2::from(q),
             &Vector2::from(q_d),
-            &ship_motion(ship),
+            &crane_held::Prescribed {
+                z: s.z,
+                z_d: s.z_d,
+                z_dd: s.z_dd,
+                phi: s.phi,
+                phi_d: s.phi_d,
+                phi_dd: s.phi_dd,
+                psi: s.psi,
+                psi_d: s.psi_d,
+                psi_dd: s.psi_dd,
+            },
         )
         .map(|a| [a[0], a[1]])
         .map_err(|e| e.to_string())

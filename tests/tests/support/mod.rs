@@ -3,7 +3,8 @@
 
 #![allow(dead_code)] // each test crate uses a part of the support
 
-use harbor_eom::{ShipMotion, crane, crane_held};
+pub use crane::Prescribed as ShipMotion;
+use harbor_eom::{crane, crane_held};
 use harbor_tests::{Crane, ShipState};
 use nalgebra::{DVector, Vector2, Vector3};
 use proptest::prelude::*;
@@ -27,6 +28,21 @@ pub fn ship_state(s: &ShipMotion) -> ShipState {
 
 pub fn ship_motion(s: &ShipState) -> ShipMotion {
     ShipMotion {
+        z: s.z,
+        z_d: s.z_d,
+        z_dd: s.z_dd,
+        phi: s.phi,
+        phi_d: s.phi_d,
+        phi_dd: s.phi_dd,
+        psi: s.psi,
+        psi_d: s.psi_d,
+        psi_dd: s.psi_dd,
+    }
+}
+
+/// The same ship motion in the held model's type.
+pub fn held_s(s: &ShipMotion) -> crane_held::Prescribed {
+    crane_held::Prescribed {
         z: s.z,
         z_d: s.z_d,
         z_dd: s.z_dd,
