@@ -42,11 +42,21 @@ fn without(f: &[(Expr, i32)], drop: &[usize]) -> Vec<(Expr, i32)> {
         .collect()
 }
 
+/// The factor list `f` (canonical: sorted by the structural order, distinct bases) times
+/// `extra^x`, canonical again: what `Expr::product_of` would give, without making the node
+/// (the candidates' keys are only looked up).
 fn with(f: &[(Expr, i32)], extra: Expr, x: i32) -> Vec<(Expr, i32)> {
     let mut v = f.to_vec();
-    v.push((extra, x));
-    // Re-canonicalize through the constructor.
-    Expr::product_of(v).factors()
+    match v.binary_search_by(|(b, _)| b.structural_cmp(extra)) {
+        Ok(i) => {
+            v[i].1 += x;
+            if v[i].1 == 0 {
+                v.remove(i);
+            }
+        }
+        Err(i) => v.insert(i, (extra, x)),
+    }
+    v
 }
 
 /// Recombine a normal-form sum into sines and cosines of sums and differences of angles.
@@ -136,7 +146,7 @@ fn find_merge(pool: &Pool, i: usize, term: &Term) -> Option<(usize, Term)> {
         {
             let mut rest = f.clone();
             rest[p].1 -= 2;
-            let rest = Expr::product_of(rest).factors();
+            rest.retain(|f| f.1 != 0);
             if let Some(j) = pool.partner(&key(&rest), i, -c) {
                 return Some((j, (with(&rest, a.sin(), 2), -c)));
             }

@@ -35,6 +35,8 @@ enum Ty {
     Struct(String),
     /// A vector of the state's dimension.
     State,
+    /// A number: a field of a struct, arithmetic, a literal.
+    Scalar,
     Other,
 }
 
@@ -43,6 +45,10 @@ struct Checker<'a> {
     globals: BTreeSet<String>,
     function: String,
     scopes: Vec<BTreeMap<String, Ty>>,
+    /// Whether a binding may shadow another: never in the module's functions, whose every
+    /// name the emitter makes fresh (a shadowed name computes wrong numbers silently);
+    /// the trait methods rebind their slices as typed values on purpose.
+    may_shadow: bool,
 }
 
 /// Checks every function and method of `file`.
@@ -68,15 +74,20 @@ pub fn check_module(file: &syn::File, items: &Items) -> Result<(), Unresolved> {
         globals,
         function: String::new(),
         scopes: Vec::new(),
+        may_shadow: false,
     };
     for item in &file.items {
         match item {
-            syn::Item::Fn(f) => c.function(&f.sig, &f.block, None)?,
+            syn::Item::Fn(f) => {
+                c.may_shadow = false;
+                c.function(&f.sig, &f.block, None)?
+            }
             syn::Item::Impl(i) => {
                 let self_ty = match &*i.self_ty {
                     syn::Type::Path(p) => p.path.segments.last().map(|s| s.ident.to_string()),
                     _ => None,
                 };
+                c.may_shadow = true;
                 for it in &i.items {
                     if let syn::ImplItem::Fn(f) = it {
                         c.function(&f.sig, &f.block, self_ty.clone())?;
@@ -151,8 +162,15 @@ impl Checker<'_> {
         Err((self.function.clone(), what.into(), message.into()))
     }
 
-    fn bind(&mut self, name: String, ty: Ty) {
+    fn bind(&mut self, name: String, ty: Ty) -> Result<(), Unresolved> {
+        if !self.may_shadow && self.lookup(&name).is_some() {
+            return self.fail(
+                name,
+                "is bound twice: the second binding would shadow the first",
+            );
+        }
         self.scopes.last_mut().expect("a scope").insert(name, ty);
+        Ok(())
     }
 
     fn lookup(&self, name: &str) -> Option<&Ty> {
@@ -174,7 +192,7 @@ impl Checker<'_> {
                         Some(t) if self.items.structs.contains_key(t) => Ty::Struct(t.clone()),
                         _ => Ty::Other,
                     };
-                    self.bind("self".into(), ty);
+                    self.bind("self".into(), ty)?;
                 }
                 syn::FnArg::Typed(t) => {
                     let ty = ty_of(&t.ty, self.items);
@@ -210,6 +228,21 @@ impl Checker<'_> {
 
     fn type_of_init(&self, e: &syn::Expr) -> Ty {
         match e {
+            syn::Expr::Field(_)
+            | syn::Expr::Binary(_)
+            | syn::Expr::Lit(_)
+            | syn::Expr::Unary(_)
+            | syn::Expr::Paren(_) => Ty::Scalar,
+            syn::Expr::Index(i) => match &*i.expr {
+                syn::Expr::Path(p)
+                    if p.path
+                        .get_ident()
+                        .is_some_and(|id| self.lookup(&id.to_string()) == Some(&Ty::State)) =>
+                {
+                    Ty::Scalar
+                }
+                _ => Ty::Other,
+            },
             syn::Expr::Struct(s) => {
                 let name = s
                     .path
@@ -238,10 +271,7 @@ impl Checker<'_> {
 
     fn pattern(&mut self, p: &syn::Pat, ty: Ty) -> Result<(), Unresolved> {
         match p {
-            syn::Pat::Ident(i) => {
-                self.bind(i.ident.to_string(), ty);
-                Ok(())
-            }
+            syn::Pat::Ident(i) => self.bind(i.ident.to_string(), ty),
             syn::Pat::Wild(_) => Ok(()),
             syn::Pat::Tuple(t) => t.elems.iter().try_for_each(|e| self.pattern(e, Ty::Other)),
             syn::Pat::Slice(s) => s.elems.iter().try_for_each(|e| self.pattern(e, Ty::Other)),
@@ -333,6 +363,15 @@ impl Checker<'_> {
             }
             E::Field(f) => {
                 self.expr(&f.base)?;
+                if let E::Path(p) = &*f.base
+                    && let Some(id) = p.path.get_ident()
+                    && self.lookup(&id.to_string()) == Some(&Ty::Scalar)
+                {
+                    return self.fail(
+                        format!("{id}.{}", f.member.to_token_stream()),
+                        format!("`{id}` is a number here: it has no fields"),
+                    );
+                }
                 if let (E::Path(p), syn::Member::Named(member)) = (&*f.base, &f.member)
                     && let Some(id) = p.path.get_ident()
                     && let Some(Ty::Struct(s)) = self.lookup(&id.to_string())
@@ -521,6 +560,35 @@ mod tests {
         })
         .unwrap_err();
         assert_eq!(e.1, "q[2]");
+    }
+
+    #[test]
+    fn shadowing_is_refused_in_the_equations() {
+        // A parameter named `c` times delta named as the cosine of delta: compiles, wrong.
+        let e = check(quote::quote! {
+            pub fn f(delta: f64, c: f64) -> f64 {
+                let c_delta = delta.cos();
+                let c_delta = c * delta;
+                c_delta
+            }
+        })
+        .unwrap_err();
+        assert_eq!(e.1, "c_delta");
+        // A parameter named `s` bound before the prescribed motions are read through `s`.
+        let mut it = items();
+        it.structs
+            .insert("Prescribed".into(), ["z".to_string()].into_iter().collect());
+        let e = check_module(
+            &syn::parse2(quote::quote! {
+                pub struct Params { pub m: f64, pub l: f64 }
+                pub struct Prescribed { pub z: f64 }
+                pub fn f(p: &Params, t: &Prescribed) -> f64 { let s = p.m; let z = s.z; z }
+            })
+            .unwrap(),
+            &it,
+        )
+        .unwrap_err();
+        assert_eq!(e.1, "s.z");
     }
 
     #[test]
