@@ -18,6 +18,8 @@
 //!
 //! [vessel]
 //! rao = "builtin"     # or the path of a WAMIT .4 file (relative to this file)
+//! # wamit = "semisub" # or, instead of rao: the prefix of WAMIT's coefficient files
+//! #                   # semisub.1, .3, .hst, .frc (.out or .gdf), the RAOs solved from them
 //!
 //! [sea]
 //! hs = 0.88           # significant wave height H_1/3, m (sea state 3)
@@ -147,6 +149,9 @@ pub enum RaoSource {
     Builtin,
     /// A WAMIT `.4` file.
     Wamit(PathBuf),
+    /// The prefix of WAMIT's hydrodynamic coefficient files (PREFIX.1, .3, .hst, .frc and .out
+    /// or .gdf), from which the RAOs are solved.
+    WamitCoefficients(PathBuf),
 }
 
 /// The vessel.
@@ -162,17 +167,32 @@ impl<'de> Deserialize<'de> for Vessel {
         struct Raw {
             #[serde(default)]
             rao: Option<String>,
+            #[serde(default)]
+            wamit: Option<String>,
         }
         let raw = Raw::deserialize(d)?;
         Ok(Vessel {
-            rao: match raw.rao.as_deref() {
-                None | Some("builtin") => RaoSource::Builtin,
-                Some("") => {
+            rao: match (raw.rao.as_deref(), raw.wamit.as_deref()) {
+                (Some(_), Some(_)) => {
+                    return Err(serde::de::Error::custom(
+                        "vessel.rao and vessel.wamit are both given; give one (rao: a WAMIT .4 \
+                         file or \"builtin\"; wamit: the prefix of WAMIT's coefficient files)",
+                    ));
+                }
+                (None, Some("")) => {
+                    return Err(serde::de::Error::custom(
+                        "vessel.wamit: empty; give the prefix of WAMIT's coefficient files \
+                         (PREFIX.1, .3, .hst, .frc)",
+                    ));
+                }
+                (None, Some(p)) => RaoSource::WamitCoefficients(PathBuf::from(p)),
+                (None | Some("builtin"), None) => RaoSource::Builtin,
+                (Some(""), None) => {
                     return Err(serde::de::Error::custom(
                         "vessel.rao: empty; use \"builtin\" or the path of a WAMIT .4 file",
                     ));
                 }
-                Some(p) => RaoSource::Wamit(PathBuf::from(p)),
+                (Some(p), None) => RaoSource::Wamit(PathBuf::from(p)),
             },
         })
     }
@@ -327,11 +347,16 @@ impl Scenario {
             file: file.map(Path::to_path_buf),
             message: e.to_string().trim_end().to_string(),
         })?;
-        if let (Some(f), RaoSource::Wamit(p)) = (file, &s.vessel.rao)
-            && p.is_relative()
-            && let Some(dir) = f.parent()
-        {
-            s.vessel.rao = RaoSource::Wamit(dir.join(p));
+        if let Some(dir) = file.and_then(Path::parent) {
+            match &s.vessel.rao {
+                RaoSource::Wamit(p) if p.is_relative() => {
+                    s.vessel.rao = RaoSource::Wamit(dir.join(p));
+                }
+                RaoSource::WamitCoefficients(p) if p.is_relative() => {
+                    s.vessel.rao = RaoSource::WamitCoefficients(dir.join(p));
+                }
+                _ => {}
+            }
         }
         s.validate().map_err(|mut e| {
             e.file = file.map(Path::to_path_buf);
@@ -453,6 +478,37 @@ mod tests {
             s.vessel.rao,
             RaoSource::Wamit(PathBuf::from("cases/semisub.4"))
         );
+    }
+
+    #[test]
+    fn wamit_prefix_is_relative_to_the_file_and_exclusive_with_rao() {
+        let s = Scenario::from_toml(
+            "[vessel]\nwamit = \"data/semisub\"\n",
+            Some(Path::new("cases/beam.toml")),
+        )
+        .unwrap();
+        assert_eq!(
+            s.vessel.rao,
+            RaoSource::WamitCoefficients(PathBuf::from("cases/data/semisub"))
+        );
+        let s = Scenario::from_toml(
+            "[vessel]\nwamit = \"/abs/semisub\"\n",
+            Some(Path::new("x.toml")),
+        )
+        .unwrap();
+        assert_eq!(
+            s.vessel.rao,
+            RaoSource::WamitCoefficients(PathBuf::from("/abs/semisub"))
+        );
+        let e = error_of("[vessel]\nrao = \"a.4\"\nwamit = \"semisub\"\n");
+        assert!(
+            e.contains("x.toml") && e.contains("vessel.rao and vessel.wamit"),
+            "{e}"
+        );
+        let e = error_of("[vessel]\nrao = \"builtin\"\nwamit = \"semisub\"\n");
+        assert!(e.contains("both given"), "{e}");
+        let e = error_of("[vessel]\nwamit = \"\"\n");
+        assert!(e.contains("vessel.wamit: empty"), "{e}");
     }
 
     fn error_of(text: &str) -> String {

@@ -1,9 +1,11 @@
-//! Ship motion of the built-in vessel: conventions (long waves follow the surface), symmetry,
-//! derivatives, the stepper, statistics and hydrostatics against Table 1.
+//! Ship motion of the built-in vessel: conventions (long waves follow the surface and the
+//! water particles), symmetry, derivatives, the stepper, statistics and hydrostatics against
+//! Table 1.
 
 use harbor::sea::{SeaSpec, Spectrum, WaveComponent, WaveField};
 use harbor::ship::{
-    BuiltinVessel, MotionSample, RaoSource, ShipMotionSource, spectral_sigmas, time_domain_sigmas,
+    BuiltinVessel, MIRROR_XZ_SIGN, MIRROR_YZ_SIGN, RaoSource, ShipMotionSource, spectral_sigmas,
+    time_domain_sigmas,
 };
 use proptest::prelude::*;
 use std::sync::OnceLock;
@@ -28,14 +30,32 @@ fn single(chi: f64, period: f64, phase: f64) -> WaveField {
 }
 
 /// Checks that heave follows the elevation, roll the slope dzeta/dy and pitch -dzeta/dx,
-/// computed from the sea surface of eq. (1) itself, to within `tol` of the slope amplitude.
+/// computed from the sea surface of eq. (1) itself, to within `tol` of the slope amplitude;
+/// that the hull moves with the water horizontally, surge and sway rates equal to the
+/// particle velocity at the surface, u = w zeta (cos chi, sin chi) in deep water, to within
+/// `tol` of its amplitude; and that it does not yaw (|yaw| below `tol` times k).
 pub fn follows_surface(f: &WaveField, src: &ShipMotionSource, tol: f64) -> Result<(), String> {
     let c = f.components()[0];
     let d = 0.5;
+    let (sn, cs) = f.heading_deg().to_radians().sin_cos();
     for i in 0..24 {
         let t = i as f64 * 2.0 * std::f64::consts::PI / c.omega / 24.0;
         let s = src.sample(t);
         let zeta = f.elevation(0.0, 0.0, t);
+        let u = c.omega * zeta;
+        if (s.surge[1] - u * cs).abs() > tol * c.omega {
+            return Err(format!(
+                "t {t}: surge rate {} vs u_x {}",
+                s.surge[1],
+                u * cs
+            ));
+        }
+        if (s.sway[1] - u * sn).abs() > tol * c.omega {
+            return Err(format!("t {t}: sway rate {} vs u_y {}", s.sway[1], u * sn));
+        }
+        if s.yaw[0].abs() > tol * c.k {
+            return Err(format!("t {t}: yaw {} in a long wave", s.yaw[0]));
+        }
         let slope_y = (f.elevation(0.0, d, t) - f.elevation(0.0, -d, t)) / (2.0 * d);
         let slope_x = (f.elevation(d, 0.0, t) - f.elevation(-d, 0.0, t)) / (2.0 * d);
         if (s.heave[0] - zeta).abs() > tol {
@@ -58,8 +78,9 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(16))]
 
     /// In a long wave the built-in vessel rides the surface: heave = zeta, roll = dzeta/dy
-    /// (port side up), pitch = -dzeta/dx (bow down), for any heading and phase. A wrong
-    /// heading convention, axis sign or sin/cos phase reference fails this.
+    /// (port side up), pitch = -dzeta/dx (bow down), surge and sway with the water particles
+    /// (a free body: no restoring in surge, sway, yaw), no yaw, for any heading and phase. A
+    /// wrong heading convention, axis sign or sin/cos phase reference fails this.
     #[test]
     fn long_wave_follows_the_surface(chi in 0.0f64..360.0, phase in -std::f64::consts::PI..std::f64::consts::PI) {
         let f = single(chi, 400.0, phase);
@@ -67,17 +88,21 @@ proptest! {
         prop_assert!(follows_surface(&f, &src, 0.05).is_ok(), "{:?}", follows_surface(&f, &src, 0.05));
     }
 
-    /// Mirror symmetry about the x-z plane: heave and pitch at 360 - chi equal those at chi,
-    /// roll changes sign.
+    /// Mirror symmetry about the x-z plane: surge, heave and pitch at 360 - chi equal those
+    /// at chi, sway, roll and yaw change sign; and about the y-z plane (the hull is symmetric
+    /// fore and aft): at 180 - chi surge, pitch and yaw change sign. The panel method computes
+    /// each heading on its own, so this checks the excitation and the solve.
     #[test]
     fn mirror_symmetry(chi in 0.0f64..180.0, period in 4.0f64..30.0) {
         let w = 2.0 * std::f64::consts::PI / period;
-        let a = vessel().rao(w, chi);
-        let b = vessel().rao(w, 360.0 - chi);
-        let tol = 1e-9 * (a.heave.norm() + 1e-3);
-        prop_assert!((a.heave - b.heave).norm() < tol);
-        prop_assert!((a.pitch - b.pitch).norm() < 1e-9 * (a.pitch.norm() + 1e-6));
-        prop_assert!((a.roll + b.roll).norm() < 1e-9 * (a.roll.norm() + 1e-6));
+        let a = vessel().rao(w, chi).to_array();
+        let b = vessel().rao(w, 360.0 - chi).to_array();
+        let c = vessel().rao(w, 180.0 - chi).to_array();
+        for m in 0..6 {
+            let tol = 1e-9 * (a[m].norm() + 1e-6);
+            prop_assert!((a[m] - b[m] * MIRROR_XZ_SIGN[m]).norm() < tol, "mode {}: {} vs {}", m + 1, a[m], b[m]);
+            prop_assert!((a[m] - c[m] * MIRROR_YZ_SIGN[m]).norm() < 1e-6 * (a[m].norm() + 1e-6), "mode {}: {} vs {}", m + 1, a[m], c[m]);
+        }
     }
 
     /// The derivatives are the derivatives of the values (central differences).
@@ -88,9 +113,8 @@ proptest! {
         let src = ShipMotionSource::new(&WaveField::generate(&spec).unwrap(), vessel());
         let h = 1e-3;
         let (a, b, c) = (src.sample(t - h), src.sample(t), src.sample(t + h));
-        let pick = |s: &MotionSample| [s.heave, s.roll, s.pitch];
-        for j in 0..3 {
-            let (pa, pb, pc) = (pick(&a)[j], pick(&b)[j], pick(&c)[j]);
+        for j in 0..6 {
+            let (pa, pb, pc) = (a.to_array()[j], b.to_array()[j], c.to_array()[j]);
             let scale = pb[2].abs() + pb[1].abs() + pb[0].abs() + 1e-12;
             prop_assert!(((pc[0] - pa[0]) / (2.0 * h) - pb[1]).abs() < 1e-4 * scale);
             prop_assert!(((pc[1] - pa[1]) / (2.0 * h) - pb[2]).abs() < 1e-4 * scale);
@@ -108,10 +132,7 @@ fn stepper_matches_direct_evaluation() {
     for (i, (t, s)) in src.stepper(0.0, 0.01).take(60_001).enumerate() {
         if i % 997 == 0 || i == 60_000 {
             let d = src.sample(t);
-            for (x, y) in [s.heave, s.roll, s.pitch]
-                .iter()
-                .zip([d.heave, d.roll, d.pitch])
-            {
+            for (x, y) in s.to_array().iter().zip(d.to_array()) {
                 for k in 0..3 {
                     worst = worst.max((x[k] - y[k]).abs() / (y[k].abs() + 1e-6));
                 }
@@ -131,7 +152,7 @@ fn time_domain_agrees_with_spectrum() {
     let src = ShipMotionSource::new(&WaveField::generate(&spec).unwrap(), vessel());
     let td = time_domain_sigmas(&src, 20_000.0, 0.25).to_array();
     let sp = spectral_sigmas(&s, vessel(), 45.0).to_array();
-    for j in 0..3 {
+    for j in 0..6 {
         assert!(
             (td[j] / sp[j] - 1.0).abs() < 0.05,
             "motion {j}: {} vs {}",

@@ -6,7 +6,10 @@
 //! the files are absent.
 
 use harbor::sea::{Spectrum, WaveComponent, WaveField};
-use harbor::ship::{BuiltinVessel, RaoSource, RaoTable, ShipMotionSource, spectral_sigmas};
+use harbor::ship::{
+    BuiltinVessel, MIRROR_XZ_SIGN, MIRROR_YZ_SIGN, RaoSource, RaoTable, ShipMotionSource,
+    spectral_sigmas,
+};
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
@@ -59,10 +62,14 @@ fn comparison_table() {
         a[2][2], a[3][3], a[4][4]
     );
     let periods = [5.0, 6.0, 7.0, 7.5, 8.0, 9.0, 10.0, 12.0, 15.0, 20.0, 30.0];
+    let deg = 180.0 / std::f64::consts::PI;
     for (m, name, unit, scale) in [
-        (0, "heave", "m/m", 1.0),
-        (1, "roll", "deg/m", 180.0 / std::f64::consts::PI),
-        (2, "pitch", "deg/m", 180.0 / std::f64::consts::PI),
+        (0, "surge", "m/m", 1.0),
+        (1, "sway", "m/m", 1.0),
+        (2, "heave", "m/m", 1.0),
+        (3, "roll", "deg/m", deg),
+        (4, "pitch", "deg/m", deg),
+        (5, "yaw", "deg/m", deg),
     ] {
         println!(
             "\n| {name} ({unit}) | chi = 180: WAMIT | built-in | chi = 45: WAMIT | built-in | chi = 90: WAMIT | built-in |"
@@ -84,9 +91,16 @@ fn comparison_table() {
     for h in HEADINGS {
         let a = spectral_sigmas(&sea_state_3(), t, h).to_array();
         let b = spectral_sigmas(&sea_state_3(), v, h).to_array();
-        for (m, name) in ["heave (m)", "roll (deg)", "pitch (deg)"]
-            .iter()
-            .enumerate()
+        for (m, name) in [
+            "surge (m)",
+            "sway (m)",
+            "heave (m)",
+            "roll (deg)",
+            "pitch (deg)",
+            "yaw (deg)",
+        ]
+        .iter()
+        .enumerate()
         {
             println!(
                 "| {name} | {h} | {:.4} | {:.4} | {:.2} |",
@@ -136,6 +150,7 @@ fn wamit_long_wave_follows_the_surface() {
             let src = ShipMotionSource::new(&f, t);
             let c = f.components()[0];
             let d = 0.5;
+            let (sn, cs) = f64::to_radians(chi).sin_cos();
             for i in 0..24 {
                 let tt = i as f64 * 100.0 / 24.0;
                 let s = src.sample(tt);
@@ -154,6 +169,22 @@ fn wamit_long_wave_follows_the_surface() {
                     s.pitch[0],
                     -sx
                 );
+                // A free body moves with the water: the surge and sway rates are the particle
+                // velocity at the surface, w zeta (cos chi, sin chi); no yaw.
+                let u = c.omega * zeta;
+                assert!(
+                    (s.surge[1] - u * cs).abs() < 0.02 * c.omega,
+                    "chi {chi}: surge rate {} vs {}",
+                    s.surge[1],
+                    u * cs
+                );
+                assert!(
+                    (s.sway[1] - u * sn).abs() < 0.02 * c.omega,
+                    "chi {chi}: sway rate {} vs {}",
+                    s.sway[1],
+                    u * sn
+                );
+                assert!(s.yaw[0].abs() < 0.12 * c.k, "chi {chi}: yaw {}", s.yaw[0]);
             }
         }
     }
@@ -165,9 +196,13 @@ fn headings_above_180_by_symmetry_and_no_extrapolation() {
     let w = 2.0 * std::f64::consts::PI / 9.0;
     for beta in [10.0, 45.0, 135.0] {
         let (a, b) = (t.rao(w, beta), t.rao(w, 360.0 - beta));
-        assert_eq!(a.heave, b.heave);
-        assert_eq!(a.pitch, b.pitch);
-        assert_eq!(a.roll, -b.roll);
+        let (ar, br) = (a.to_array(), b.to_array());
+        for m in 0..6 {
+            assert_eq!(ar[m], br[m] * MIRROR_XZ_SIGN[m], "mode {}", m + 1);
+        }
+        assert_eq!(a.sway, -b.sway);
+        assert_eq!(a.yaw, -b.yaw);
+        assert_eq!(a.surge, b.surge);
         assert_eq!(t.rao(w, beta - 360.0), a);
     }
     // Beyond the table (T < 4.5 s or T > 100 s) the RAO is zero.
@@ -189,7 +224,7 @@ fn headings_above_180_by_symmetry_and_no_extrapolation() {
 /// plane, so these cover every heading).
 const ORDER_HEADINGS: [f64; 7] = [180.0, 165.0, 150.0, 135.0, 120.0, 105.0, 90.0];
 
-fn sigmas(rao: &dyn RaoSource) -> Vec<[f64; 3]> {
+fn sigmas(rao: &dyn RaoSource) -> Vec<[f64; 6]> {
     ORDER_HEADINGS
         .iter()
         .map(|&h| spectral_sigmas(&sea_state_3(), rao, h).to_array())
@@ -199,7 +234,7 @@ fn sigmas(rao: &dyn RaoSource) -> Vec<[f64; 3]> {
 /// Pairs of headings (i, j) whose sea-state-3 sigma of `motion` differ in their order
 /// between WAMIT (`w`) and the built-in vessel (`b`), among the pairs where WAMIT's values
 /// are not negligible (1 % of the largest) and differ by more than 10 %.
-fn order_disagreements(w: &[[f64; 3]], b: &[[f64; 3]], motion: usize) -> Vec<(f64, f64)> {
+fn order_disagreements(w: &[[f64; 6]], b: &[[f64; 6]], motion: usize) -> Vec<(f64, f64)> {
     let largest = w.iter().map(|x| x[motion]).fold(0.0, f64::max);
     let mut out = Vec::new();
     for i in 0..w.len() {
@@ -216,8 +251,9 @@ fn order_disagreements(w: &[[f64; 3]], b: &[[f64; 3]], motion: usize) -> Vec<(f6
     out
 }
 
-fn check_factor_two(headings: &[f64], w: &[[f64; 3]], b: &[[f64; 3]]) {
-    for m in 0..3 {
+/// Heave, roll and pitch (indices 2, 3, 4 of the six).
+fn check_factor_two(headings: &[f64], w: &[[f64; 6]], b: &[[f64; 6]]) {
+    for m in 2..5 {
         let largest = w.iter().map(|x| x[m]).fold(0.0, f64::max);
         for h in 0..w.len() {
             if w[h][m] > 0.01 * largest {
@@ -244,7 +280,7 @@ fn check_factor_two(headings: &[f64], w: &[[f64; 3]], b: &[[f64; 3]]) {
 #[test]
 fn builtin_within_factor_two_of_wamit() {
     let Some(t) = table() else { return };
-    let s = |rao: &dyn RaoSource| -> Vec<[f64; 3]> {
+    let s = |rao: &dyn RaoSource| -> Vec<[f64; 6]> {
         HEADINGS
             .iter()
             .map(|&h| spectral_sigmas(&sea_state_3(), rao, h).to_array())
@@ -265,7 +301,7 @@ fn builtin_within_factor_two_of_wamit_every_15_deg() {
 fn builtin_roll_and_pitch_heading_order_is_wamits() {
     let Some(t) = table() else { return };
     let (w, b) = (sigmas(t), sigmas(builtin()));
-    for m in [1, 2] {
+    for m in [3, 4] {
         let d = order_disagreements(&w, &b, m);
         assert!(
             d.is_empty(),
@@ -282,7 +318,7 @@ fn builtin_heave_order_at_the_papers_headings_is_wamits() {
     let sigma = |rao: &dyn RaoSource| -> Vec<f64> {
         HEADINGS
             .iter()
-            .map(|&h| spectral_sigmas(&sea_state_3(), rao, h).to_array()[0])
+            .map(|&h| spectral_sigmas(&sea_state_3(), rao, h).heave_m)
             .collect()
     };
     let (w, b) = (sigma(t), sigma(builtin()));
@@ -306,9 +342,9 @@ fn builtin_heave_heading_order_is_wamits() {
     let Some(t) = table() else { return };
     let (w, b) = (sigmas(t), sigmas(builtin()));
     for (i, h) in ORDER_HEADINGS.iter().enumerate() {
-        println!("heave {h}: WAMIT {:.5} built-in {:.5}", w[i][0], b[i][0]);
+        println!("heave {h}: WAMIT {:.5} built-in {:.5}", w[i][2], b[i][2]);
     }
-    let d = order_disagreements(&w, &b, 0);
+    let d = order_disagreements(&w, &b, 2);
     assert!(d.is_empty(), "heave: order differs for heading pairs {d:?}");
 }
 
@@ -341,7 +377,7 @@ fn bad_files_name_the_line_and_the_fault() {
     let mut grid = String::new();
     for per in ["4.5", "9.0"] {
         for beta in ["0.0", "180.0"] {
-            for mode in [3, 4, 5] {
+            for mode in 1..=6 {
                 if !(per == "9.0" && beta == "180.0" && mode == 4) {
                     grid += &format!("{per} {beta} {mode} 1.0 0.0 1.0 0.0\n");
                 }

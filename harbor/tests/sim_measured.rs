@@ -45,6 +45,7 @@ fn sway_is_recovered_from_a_noisy_motion() {
                 heave: channel(&Z, t),
                 roll: channel(&PHI, t),
                 pitch: channel(&PSI, t),
+                ..Default::default()
             })
             .collect(),
     };

@@ -10,8 +10,12 @@ pub struct ScenarioArgs {
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
     /// WAMIT `.4` RAO file instead of the built-in vessel.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", conflicts_with = "wamit")]
     pub rao: Option<PathBuf>,
+    /// WAMIT coefficient files PREFIX.1, .3, .hst, .frc (.out or .gdf) instead of the
+    /// built-in vessel: the RAOs are solved from them.
+    #[arg(long, value_name = "PREFIX")]
+    pub wamit: Option<PathBuf>,
     /// Significant wave height H_1/3 (m).
     #[arg(long, value_name = "H", allow_negative_numbers = true)]
     pub hs: Option<f64>,
@@ -38,6 +42,9 @@ impl ScenarioArgs {
         };
         if let Some(p) = &self.rao {
             sc.vessel.rao = RaoSource::Wamit(p.clone());
+        }
+        if let Some(p) = &self.wamit {
+            sc.vessel.rao = RaoSource::WamitCoefficients(p.clone());
         }
         if let Some(h) = self.hs {
             sc.sea.hs = h;

@@ -176,6 +176,9 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     if let Some(p) = &args.scenario.rao {
         let _ = write!(command, " --rao {}", p.display());
     }
+    if let Some(p) = &args.scenario.wamit {
+        let _ = write!(command, " --wamit {}", p.display());
+    }
     if args.seeds != 5 {
         let _ = write!(command, " --seeds {}", args.seeds);
     }

@@ -1,5 +1,6 @@
-//! `harbor ship-stats`: sigma of heave (m), roll (deg) and pitch (deg) from the spectrum and
-//! the RAOs, optionally checked against a long time-domain realization.
+//! `harbor ship-stats`: sigma of the six motions, surge, sway, heave (m), roll, pitch, yaw
+//! (deg), from the spectrum and the RAOs, optionally checked against a long time-domain
+//! realization.
 
 use harbor::sea::{SeaSpec, Spectrum, WaveField};
 use harbor::ship::{
@@ -11,9 +12,13 @@ use std::path::PathBuf;
 /// Arguments of `harbor ship-stats`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// WAMIT `.4` RAO file; the built-in semi-submersible when absent.
-    #[arg(long, value_name = "FILE")]
+    /// WAMIT `.4` RAO file; the built-in semi-submersible when neither this nor --wamit.
+    #[arg(long, value_name = "FILE", conflicts_with = "wamit")]
     pub rao: Option<PathBuf>,
+    /// WAMIT hydrodynamic coefficients PREFIX.1, .3, .hst, .frc (and .out or .gdf): the RAOs
+    /// are solved from them.
+    #[arg(long, value_name = "PREFIX")]
+    pub wamit: Option<PathBuf>,
     /// Significant wave height H_1/3 (m).
     #[arg(long, value_name = "H", allow_negative_numbers = true)]
     pub hs: f64,
@@ -65,9 +70,10 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
         (None, Some(tp)) => Spectrum::ittc_from_tp(args.hs, tp)?,
         (None, None) => return Err("give --t1 or --tp".into()),
     };
-    let vessel = match &args.rao {
-        Some(path) => Vessel::Wamit(RaoTable::from_file(path)?),
-        None => Vessel::Builtin(Box::new(BuiltinVessel::new())),
+    let vessel = match (&args.rao, &args.wamit) {
+        (Some(path), _) => Vessel::Wamit(RaoTable::from_file(path)?),
+        (None, Some(prefix)) => Vessel::Wamit(RaoTable::from_coefficients(prefix)?),
+        (None, None) => Vessel::Builtin(Box::new(BuiltinVessel::new())),
     };
     let sig = spectral_sigmas(&spectrum, &vessel, args.heading);
     let t1 = match spectrum {
@@ -79,9 +85,12 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
         "hs_m": args.hs,
         "t1_s": round6(t1),
         "heading_deg": args.heading,
+        "sigma_surge_m": round6(sig.surge_m),
+        "sigma_sway_m": round6(sig.sway_m),
         "sigma_heave_m": round6(sig.heave_m),
         "sigma_roll_deg": round6(sig.roll_deg),
         "sigma_pitch_deg": round6(sig.pitch_deg),
+        "sigma_yaw_deg": round6(sig.yaw_deg),
     });
     if let Some(duration) = args.time_domain {
         if !(duration.is_finite() && duration > 0.0 && duration <= 1e7) {
@@ -100,9 +109,12 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
             "dt_s": args.dt,
             "components": args.components,
             "seed": args.seed,
+            "sigma_surge_m": round6(td.surge_m),
+            "sigma_sway_m": round6(td.sway_m),
             "sigma_heave_m": round6(td.heave_m),
             "sigma_roll_deg": round6(td.roll_deg),
             "sigma_pitch_deg": round6(td.pitch_deg),
+            "sigma_yaw_deg": round6(td.yaw_deg),
         });
     }
     println!("{}", serde_json::to_string_pretty(&out)?);

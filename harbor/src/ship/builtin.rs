@@ -21,11 +21,11 @@
 //! table's highest frequency (1.5 rad/s, a period of 4.2 s, below the first irregular
 //! frequency of the columns) the RAOs are zero, as for a WAMIT table beyond its last period.
 
-// Index loops mirror the matrix formulas (Gaussian elimination).
+// Index loops mirror the matrix formulas.
 #![allow(clippy::needless_range_loop)]
 
 use super::panel::{Panel, PanelModel};
-use super::{Rao3, RaoSource};
+use super::{Rao6, RaoSource, solve6};
 use crate::sea::GRAVITY;
 use num_complex::Complex64;
 use std::f64::consts::PI;
@@ -387,7 +387,7 @@ impl BuiltinVessel {
                 );
             }
         }
-        solve6(z, x)
+        solve6(z, x).unwrap_or([Complex64::new(0.0, 0.0); 6])
     }
 
     /// Hydrostatic restoring matrix (N/m, N m/rad) about the origin.
@@ -415,51 +415,10 @@ impl BuiltinVessel {
 }
 
 impl RaoSource for BuiltinVessel {
-    fn rao(&self, omega: f64, heading_deg: f64) -> Rao3 {
-        let r = self.rao6(omega, heading_deg);
-        Rao3 {
-            heave: r[2],
-            roll: r[3],
-            pitch: r[4],
-        }
+    fn rao(&self, omega: f64, heading_deg: f64) -> Rao6 {
+        Rao6::from_array(self.rao6(omega, heading_deg))
     }
     fn name(&self) -> String {
         "built-in semi-submersible".to_string()
     }
-}
-
-/// Gaussian elimination with partial pivoting.
-fn solve6(mut a: [[Complex64; 6]; 6], mut b: [Complex64; 6]) -> [Complex64; 6] {
-    for col in 0..6 {
-        let piv = (col..6)
-            .max_by(|&i, &j| a[i][col].norm().total_cmp(&a[j][col].norm()))
-            .expect("non-empty");
-        a.swap(col, piv);
-        b.swap(col, piv);
-        let d = a[col][col];
-        if d.norm() == 0.0 {
-            return [Complex64::new(0.0, 0.0); 6];
-        }
-        for row in col + 1..6 {
-            let f = a[row][col] / d;
-            if f.norm() == 0.0 {
-                continue;
-            }
-            for k in col..6 {
-                let v = a[col][k];
-                a[row][k] -= f * v;
-            }
-            let v = b[col];
-            b[row] -= f * v;
-        }
-    }
-    let mut x = [Complex64::new(0.0, 0.0); 6];
-    for row in (0..6).rev() {
-        let mut s = b[row];
-        for k in row + 1..6 {
-            s -= a[row][k] * x[k];
-        }
-        x[row] = s / a[row][row];
-    }
-    x
 }

@@ -120,6 +120,8 @@ pub fn estimate(m: &Measured, smoother: &SavitzkyGolay) -> Result<Tabulated, Str
             heave: [sz.value[i], sz.rate[i], sz.accel[i]],
             roll: [sr.value[i], sr.rate[i], sr.accel[i]],
             pitch: [sp.value[i], sp.rate[i], sp.accel[i]],
+            // The record has no surge, sway or yaw: zero.
+            ..MotionSample::default()
         })
         .collect();
     Ok(Tabulated {

@@ -155,11 +155,8 @@ impl MotionInput for Tabulated {
                 p[2] + f * (q[2] - p[2]),
             ]
         };
-        MotionSample {
-            heave: lerp(&a.heave, &b.heave),
-            roll: lerp(&a.roll, &b.roll),
-            pitch: lerp(&a.pitch, &b.pitch),
-        }
+        let (a, b) = (a.to_array(), b.to_array());
+        MotionSample::from_array(std::array::from_fn(|j| lerp(&a[j], &b[j])))
     }
 }
 

@@ -13,6 +13,9 @@ pub fn load_vessel(rao: &RaoSource) -> Result<Vessel, String> {
         RaoSource::Wamit(path) => RaoTable::from_file(path)
             .map(Vessel::Wamit)
             .map_err(|e| format!("vessel.rao: {e}")),
+        RaoSource::WamitCoefficients(prefix) => RaoTable::from_coefficients(prefix)
+            .map(Vessel::Wamit)
+            .map_err(|e| format!("vessel.wamit: {e}")),
     }
 }
 
