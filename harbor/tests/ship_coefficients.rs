@@ -455,6 +455,9 @@ fn synthetic_body_is_dimensionalised_as_wamit_says() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// How a test case changes the text of one of the copied files (extension, text).
+type Edit = Box<dyn Fn(&str, String) -> String>;
+
 /// Malformed, truncated and mismatched coefficient files are refused, naming the file and
 /// the line.
 #[test]
@@ -462,7 +465,7 @@ fn bad_coefficient_files_are_refused_with_file_and_line() {
     if !present() {
         return;
     }
-    let cases: Vec<(&str, Box<dyn Fn(&str, String) -> String>, Vec<&str>)> = vec![
+    let cases: Vec<(&str, Edit, Vec<&str>)> = vec![
         (
             "truncated-1",
             Box::new(|e, t| {

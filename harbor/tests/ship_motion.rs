@@ -33,7 +33,9 @@ fn single(chi: f64, period: f64, phase: f64) -> WaveField {
 /// computed from the sea surface of eq. (1) itself, to within `tol` of the slope amplitude;
 /// that the hull moves with the water horizontally, surge and sway rates equal to the
 /// particle velocity at the surface, u = w zeta (cos chi, sin chi) in deep water, to within
-/// `tol` of its amplitude; and that it does not yaw (|yaw| below `tol` times k).
+/// `tol` of its amplitude; and that its yaw is a small fraction of the wave slope k (below
+/// 0.15 k: yaw tends to zero like k, as c k sin 2 chi, c = 0.125 for WAMIT's semisub, see
+/// `yaw_vanishes_like_the_wave_slope`).
 pub fn follows_surface(f: &WaveField, src: &ShipMotionSource, tol: f64) -> Result<(), String> {
     let c = f.components()[0];
     let d = 0.5;
@@ -53,7 +55,7 @@ pub fn follows_surface(f: &WaveField, src: &ShipMotionSource, tol: f64) -> Resul
         if (s.sway[1] - u * sn).abs() > tol * c.omega {
             return Err(format!("t {t}: sway rate {} vs u_y {}", s.sway[1], u * sn));
         }
-        if s.yaw[0].abs() > tol * c.k {
+        if s.yaw[0].abs() > 0.15 * c.k {
             return Err(format!("t {t}: yaw {} in a long wave", s.yaw[0]));
         }
         let slope_y = (f.elevation(0.0, d, t) - f.elevation(0.0, -d, t)) / (2.0 * d);
@@ -119,6 +121,30 @@ proptest! {
             prop_assert!(((pc[0] - pa[0]) / (2.0 * h) - pb[1]).abs() < 1e-4 * scale);
             prop_assert!(((pc[1] - pa[1]) / (2.0 * h) - pb[2]).abs() < 1e-4 * scale);
         }
+    }
+}
+
+/// In long waves the yaw RAO vanishes like the wave slope: |yaw| / k tends to a constant
+/// c |sin 2 chi| (the strain of the long wave turns a hull whose waterline is not square),
+/// so the ratio at 400 s and at 800 s agree, and c is small (below 0.15; WAMIT's semisub has
+/// 0.125). `--nocapture` prints c.
+#[test]
+fn yaw_vanishes_like_the_wave_slope() {
+    for chi in [30.0, 45.0, 60.0, 135.0] {
+        let ratio = |per: f64| {
+            let w = 2.0 * std::f64::consts::PI / per;
+            vessel().rao(w, chi).yaw.norm() / (w * w / 9.81)
+        };
+        let (a, b) = (ratio(400.0), ratio(800.0));
+        let c = a / f64::to_radians(2.0 * chi).sin().abs();
+        println!("chi {chi}: |yaw| / k = {a:.5} at 400 s, {b:.5} at 800 s; c = {c:.4}");
+        assert!((a / b - 1.0).abs() < 0.05, "chi {chi}: {a} vs {b}");
+        assert!(c < 0.15 && c > 0.01, "chi {chi}: c = {c}");
+    }
+    // Head, beam and following sea: no yaw at all (the hull is symmetric).
+    for chi in [0.0, 90.0, 180.0] {
+        let w = 2.0 * std::f64::consts::PI / 400.0;
+        assert!(vessel().rao(w, chi).yaw.norm() < 1e-12, "chi {chi}");
     }
 }
 

@@ -184,7 +184,56 @@ fn wamit_long_wave_follows_the_surface() {
                     s.sway[1],
                     u * sn
                 );
-                assert!(s.yaw[0].abs() < 0.12 * c.k, "chi {chi}: yaw {}", s.yaw[0]);
+                // Yaw is a small fraction of the slope (0.125 k |sin 2 chi| at 100 s).
+                assert!(s.yaw[0].abs() < 0.15 * c.k, "chi {chi}: yaw {}", s.yaw[0]);
+            }
+        }
+    }
+}
+
+/// In long waves WAMIT's yaw vanishes like the wave slope: |yaw| / k is the same at 50 and
+/// 100 s, c |sin 2 beta| with c = 0.125.
+#[test]
+fn wamit_yaw_vanishes_like_the_wave_slope() {
+    let Some(t) = table() else { return };
+    for beta in [30.0, 40.0, 60.0, 130.0] {
+        let ratio = |per: f64| {
+            let w = 2.0 * std::f64::consts::PI / per;
+            t.rao(w, beta).yaw.norm() / (w * w / 9.81)
+        };
+        let (a, b) = (ratio(100.0), ratio(50.0));
+        let c = a / f64::to_radians(2.0 * beta).sin().abs();
+        println!("beta {beta}: |yaw| / k = {a:.5} at 100 s, {b:.5} at 50 s; c = {c:.4}");
+        assert!((a / b - 1.0).abs() < 0.05, "beta {beta}: {a} vs {b}");
+        assert!((c - 0.125).abs() < 0.005, "beta {beta}: c = {c}");
+    }
+}
+
+/// The table's own data have the symmetries the reader assumes: about the x-z plane, sway,
+/// roll and yaw vanish in head and following sea (H(0) = -H(360) = -H(0)); about the y-z
+/// plane (the semisub is symmetric fore and aft), H(180 - beta) = s H(beta) with surge, pitch
+/// and yaw changing sign. Within 1e-4 of each mode's largest |xi| (the file's round-off).
+#[test]
+fn wamit_table_has_the_hull_symmetries() {
+    let Some(t) = table() else { return };
+    let (nw, nh) = (t.frequencies().len(), t.headings().len());
+    for m in 0..6 {
+        let largest = (0..nh)
+            .flat_map(|h| (0..nw).map(move |w| (h, w)))
+            .map(|(h, w)| t.at_node(m, h, w).norm())
+            .fold(0.0, f64::max);
+        for w in 0..nw {
+            for h in 0..nh {
+                let g = nh - 1 - h; // 180 - beta
+                assert_eq!(t.headings()[g], 180.0 - t.headings()[h]);
+                let d = t.at_node(m, h, w) - t.at_node(m, g, w) * MIRROR_YZ_SIGN[m];
+                assert!(d.norm() < 1e-4 * largest, "mode {} w {w} h {h}: {d}", m + 1);
+            }
+            if MIRROR_XZ_SIGN[m] < 0.0 {
+                for h in [0, nh - 1] {
+                    let v = t.at_node(m, h, w).norm();
+                    assert!(v < 1e-4 * largest, "mode {} w {w} h {h}: {v}", m + 1);
+                }
             }
         }
     }
@@ -294,6 +343,61 @@ fn builtin_within_factor_two_of_wamit() {
 fn builtin_within_factor_two_of_wamit_every_15_deg() {
     let Some(t) = table() else { return };
     check_factor_two(&ORDER_HEADINGS, &sigmas(t), &sigmas(builtin()));
+}
+
+/// Surge, sway and yaw of the built-in vessel (a free body like WAMIT's: no restoring in
+/// these modes, semisub.frc has no external stiffness) against WAMIT's in sea state 3 at
+/// every 15 deg from head to beam sea: within 15 % wherever WAMIT's is above 1 % of its
+/// largest over these headings, negligible where WAMIT's is (`--nocapture` prints them;
+/// measured: surge at 105 deg 11.5 % above WAMIT's, where it is a fifth of its head-sea
+/// value; every other one within 7.4 %).
+#[test]
+fn builtin_surge_sway_yaw_near_wamits() {
+    let Some(t) = table() else { return };
+    let (w, b) = (sigmas(t), sigmas(builtin()));
+    for m in [0, 1, 5] {
+        let largest = w.iter().map(|x| x[m]).fold(0.0, f64::max);
+        for h in 0..w.len() {
+            println!(
+                "mode {} at {} deg: WAMIT {:.5} built-in {:.5} ratio {:.3}",
+                m + 1,
+                ORDER_HEADINGS[h],
+                w[h][m],
+                b[h][m],
+                b[h][m] / w[h][m]
+            );
+            if w[h][m] > 0.01 * largest {
+                let r = b[h][m] / w[h][m];
+                assert!(
+                    (r - 1.0).abs() < 0.15,
+                    "mode {} at {}: ratio {r}",
+                    m + 1,
+                    ORDER_HEADINGS[h]
+                );
+            } else {
+                assert!(
+                    b[h][m] < 0.01 * largest,
+                    "mode {} at {}",
+                    m + 1,
+                    ORDER_HEADINGS[h]
+                );
+            }
+        }
+    }
+}
+
+/// In long waves the built-in vessel's yaw tends to the same c k |sin 2 beta| as WAMIT's
+/// (0.130 against 0.1245 at 400 and 100 s): within 10 %.
+#[test]
+fn builtin_long_wave_yaw_is_wamits() {
+    let Some(t) = table() else { return };
+    let c = |rao: &dyn RaoSource, per: f64| {
+        let w = 2.0 * std::f64::consts::PI / per;
+        rao.rao(w, 45.0).yaw.norm() / (w * w / 9.81)
+    };
+    let (a, b) = (c(t, 100.0), c(builtin(), 400.0));
+    println!("yaw / k at 45 deg: WAMIT {a:.4}, built-in {b:.4}");
+    assert!((b / a - 1.0).abs() < 0.1, "{b} vs {a}");
 }
 
 /// Roll and pitch: the heading order of the sea-state-3 sigmas is WAMIT's, pair by pair.

@@ -71,8 +71,8 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
         (None, None) => return Err("give --t1 or --tp".into()),
     };
     let vessel = match (&args.rao, &args.wamit) {
-        (Some(path), _) => Vessel::Wamit(RaoTable::from_file(path)?),
-        (None, Some(prefix)) => Vessel::Wamit(RaoTable::from_coefficients(prefix)?),
+        (Some(path), _) => Vessel::Wamit(RaoTable::from_file(path)?.into()),
+        (None, Some(prefix)) => Vessel::Wamit(RaoTable::from_coefficients(prefix)?.into()),
         (None, None) => Vessel::Builtin(Box::new(BuiltinVessel::new())),
     };
     let sig = spectral_sigmas(&spectrum, &vessel, args.heading);

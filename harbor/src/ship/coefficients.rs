@@ -28,6 +28,9 @@
 //! PER is the period in seconds: a `PREFIX.cfg` that sets IPERIO (or IPEROUT) to anything else
 //! is refused.
 
+// Index loops over (i, j) mirror the matrix formulas.
+#![allow(clippy::needless_range_loop)]
+
 use super::rao::{Grid, parse_grid};
 use super::{MODE_IS_ROTATION, MODE_NAMES, RaoTable, WamitError, solve6};
 use num_complex::Complex64;
@@ -36,6 +39,8 @@ use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 
 type Mat6 = [[f64; 6]; 6];
+/// The line each (i, j) entry came from (0: not given).
+type Seen = [[usize; 6]; 6];
 
 /// WAMIT's hydrodynamic coefficients of one rigid body, dimensional (SI: kg, kg m, kg m^2,
 /// N s/m ..., N/m, N m/rad; excitation per metre of wave amplitude), about the body origin.
@@ -219,10 +224,11 @@ fn parse_radiation(text: &str, file: &str) -> Result<RadiationFile, WamitError> 
             "no data lines (a .1 file of added mass and damping was expected)".into(),
         ));
     }
-    // (period bits) -> (period, first line, A, B, seen[i][j] line).
-    type Block = (f64, usize, Mat6, Mat6, [[usize; 6]; 6]);
+    // (period bits) -> (period, first line, A, B, lines); the limits: (A, lines, first line).
+    type Block = (f64, usize, Mat6, Mat6, Seen);
+    type Limit = (Mat6, Seen, usize);
     let mut blocks: BTreeMap<u64, Block> = BTreeMap::new();
-    let mut limits: [Option<(Mat6, [[usize; 6]; 6], usize)>; 2] = [None, None];
+    let mut limits: [Option<Limit>; 2] = [None, None];
     while r.next < r.lines.len() {
         let (ln, f) = r.line("a data line")?;
         let per = r.num(ln, &f, 0, "period PER")?;
@@ -291,7 +297,7 @@ fn parse_radiation(text: &str, file: &str) -> Result<RadiationFile, WamitError> 
         }
         seen[i][j] = ln;
     }
-    let missing_diagonal = |seen: &[[usize; 6]; 6]| (0..6).find(|&m| seen[m][m] == 0);
+    let missing_diagonal = |seen: &Seen| (0..6).find(|&m| seen[m][m] == 0);
     for (per, first, _, _, seen) in blocks.values() {
         if let Some(m) = missing_diagonal(seen) {
             return Err(r.err(
@@ -349,7 +355,7 @@ fn parse_radiation(text: &str, file: &str) -> Result<RadiationFile, WamitError> 
 fn parse_restoring(text: &str, file: &str) -> Result<Mat6, WamitError> {
     let mut r = Reader::new(text, file);
     let mut c = [[0.0; 6]; 6];
-    let mut seen = [[0usize; 6]; 6];
+    let mut seen: Seen = [[0; 6]; 6];
     if r.lines.is_empty() {
         return Err(r.err(
             0,
@@ -551,7 +557,8 @@ fn flagged_matrix(
 /// about the centre of gravity (no couplings while z_g != 0) fails this.
 fn check_mass_matrix(m: &Mat6, cg: [f64; 3]) -> Result<(), String> {
     let mass = m[0][0];
-    if !(mass > 0.0) || m[1][1] != mass || m[2][2] != mass {
+    // The entries are finite (checked when read).
+    if mass <= 0.0 || m[1][1] != mass || m[2][2] != mass {
         return Err(format!(
             "mass matrix (from the next line): M(1,1), M(2,2), M(3,3) = {}, {}, {} must be \
              one positive mass",
@@ -574,7 +581,7 @@ fn check_mass_matrix(m: &Mat6, cg: [f64; 3]) -> Result<(), String> {
                 ));
             }
         }
-        if i >= 3 && !(m[i][i] > 0.0) {
+        if i >= 3 && m[i][i] <= 0.0 {
             return Err(format!(
                 "mass matrix: M({0},{0}) = {1} must be positive",
                 i + 1,

@@ -96,7 +96,7 @@ pub enum Vessel {
     Builtin(Box<BuiltinVessel>),
     /// RAOs read from a WAMIT `.4` file, or solved from WAMIT's hydrodynamic coefficients
     /// (`RaoTable::from_coefficients`).
-    Wamit(RaoTable),
+    Wamit(Box<RaoTable>),
 }
 
 impl RaoSource for Vessel {

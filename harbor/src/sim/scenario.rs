@@ -11,10 +11,10 @@ pub fn load_vessel(rao: &RaoSource) -> Result<Vessel, String> {
     match rao {
         RaoSource::Builtin => Ok(Vessel::Builtin(BuiltinVessel::new().into())),
         RaoSource::Wamit(path) => RaoTable::from_file(path)
-            .map(Vessel::Wamit)
+            .map(|t| Vessel::Wamit(t.into()))
             .map_err(|e| format!("vessel.rao: {e}")),
         RaoSource::WamitCoefficients(prefix) => RaoTable::from_coefficients(prefix)
-            .map(Vessel::Wamit)
+            .map(|t| Vessel::Wamit(t.into()))
             .map_err(|e| format!("vessel.wamit: {e}")),
     }
 }
