@@ -623,7 +623,7 @@ fn bad_coefficient_files_are_refused_with_file_and_line() {
                     t
                 }
             }),
-            vec!["s.frc", "RHO = 1000", "s.out:"],
+            vec!["s.frc:3:", "RHO = 1000", "s.out:"],
         ),
         (
             "not-a-number",
@@ -716,4 +716,30 @@ fn solved_table_behaves_like_the_rao_file() {
         0.0
     );
     assert_eq!(t.frequencies(), from_rao_file().frequencies());
+}
+
+/// A scenario's `[vessel] wamit = "PREFIX"` loads the solved table; a bad prefix is an error
+/// that names the key and the file.
+#[test]
+fn scenario_vessel_from_coefficients() {
+    use harbor::config::{RaoSource as Source, Scenario};
+    use harbor::sim::scenario::load_vessel;
+    if !present() {
+        return;
+    }
+    let file = wamit_dir().join("scenario.toml");
+    let sc = Scenario::from_toml("[vessel]\nwamit = \"semisub\"\n", Some(&file)).unwrap();
+    assert_eq!(
+        sc.vessel.rao,
+        Source::WamitCoefficients(wamit_dir().join("semisub"))
+    );
+    let v = load_vessel(&sc.vessel.rao).unwrap();
+    assert!(v.name().contains("coefficients"), "{}", v.name());
+    let w = 2.0 * std::f64::consts::PI / 9.0;
+    assert_eq!(v.rao(w, 45.0), from_coefficients().rao(w, 45.0));
+    let e = load_vessel(&Source::WamitCoefficients(wamit_dir().join("nothing"))).unwrap_err();
+    assert!(
+        e.starts_with("vessel.wamit:") && e.contains("nothing"),
+        "{e}"
+    );
 }

@@ -412,6 +412,7 @@ fn parse_restoring(text: &str, file: &str) -> Result<Mat6, WamitError> {
 /// What the `.frc` gives.
 struct ForceControl {
     rho: f64,
+    rho_line: usize,
     cg: [f64; 3],
     mass: Mat6,
     damping: Mat6,
@@ -510,6 +511,7 @@ fn parse_force_control(text: &str, file: &str) -> Result<ForceControl, WamitErro
     check_mass_matrix(&mass, cg).map_err(|m| r.err(mass_line, m))?;
     Ok(ForceControl {
         rho,
+        rho_line,
         cg,
         mass,
         damping,
@@ -801,7 +803,7 @@ impl WamitCoefficients {
         {
             return Err(WamitError {
                 file: name("frc"),
-                line: 0,
+                line: frc.rho_line,
                 message: format!("RHO = {} kg/m^3 but {at} says {rho}", frc.rho),
             });
         }
