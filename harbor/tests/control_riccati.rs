@@ -385,7 +385,7 @@ proptest! {
 fn cart_pendulum_in_si_units() {
     let (mt, mp, l, g) = (6000.0, 20000.0, 8.0, 9.81);
     // states (y, theta, y', theta'), theta the rope angle from the vertical, positive when the
-    // load trails in +y: (mt + mp) y'' + mp l theta'' = f, y'' + l theta'' + g theta = 0.
+    // load is displaced toward +y: (mt + mp) y'' + mp l theta'' = f, y'' + l theta'' + g theta = 0.
     // y'' = (f + mp g theta) / mt, theta'' = -(f + (mt + mp) g theta) / (mt l)
     let a = DMatrix::from_row_slice(
         4,

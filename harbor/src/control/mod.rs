@@ -13,10 +13,20 @@
 //! - [`limits`]: force saturation and travel limits;
 //! - [`controller`]: the [`Controller`] trait and its implementations `Off`, `Pd`, `Lqr`.
 
+pub mod controller;
 mod error;
+pub mod limits;
 mod linalg;
+pub mod lqr;
 pub mod riccati;
+pub mod shaping;
 
+pub use controller::{
+    AxisMove, Controller, Lqr, Off, Pd, PdTerm, Prescribed, Reference, Setpoint, ShipFeedforward,
+};
 pub use error::{ControlError, Named};
+pub use limits::{DriveLimits, InputLimit, TravelLimit};
 pub use linalg::solve_lyapunov;
+pub use lqr::{LqrDesign, LqrWeights, Mode, Weight, lqr, lqr_matrices, modes};
 pub use riccati::{CareOptions, CareSolution, care, care_newton_kleinman, care_residual, care_with};
+pub use shaping::{Impulse, MinimumJerk, Profile, RefSample, Shaped, Shaper, Trapezoid};
