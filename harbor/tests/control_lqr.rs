@@ -19,10 +19,22 @@ fn cart_pendulum() -> (DMatrix<f64>, DMatrix<f64>) {
         4,
         4,
         &[
-            0.0, 0.0, 1.0, 0.0, //
-            0.0, 0.0, 0.0, 1.0, //
-            0.0, mp * g / mt, 0.0, 0.0, //
-            0.0, -(mt + mp) * g / (mt * l), 0.0, 0.0,
+            0.0,
+            0.0,
+            1.0,
+            0.0, //
+            0.0,
+            0.0,
+            0.0,
+            1.0, //
+            0.0,
+            mp * g / mt,
+            0.0,
+            0.0, //
+            0.0,
+            -(mt + mp) * g / (mt * l),
+            0.0,
+            0.0,
         ],
     );
     let b = DMatrix::from_row_slice(4, 1, &[0.0, 0.0, 1.0 / mt, -1.0 / (mt * l)]);
@@ -59,7 +71,10 @@ fn double_integrator_gain_and_modes() {
         assert!((m.natural_frequency - 1.0).abs() < 1e-12, "{m:?}");
         assert!((m.damping_ratio - 3f64.sqrt() / 2.0).abs() < 1e-12, "{m:?}");
     }
-    assert!(d.modes[0].eigenvalue.im > 0.0, "positive imaginary part first");
+    assert!(
+        d.modes[0].eigenvalue.im > 0.0,
+        "positive imaginary part first"
+    );
     assert!((d.min_damping_ratio() - 3f64.sqrt() / 2.0).abs() < 1e-12);
     assert!(d.relative_residual < 1e-14);
 }
@@ -80,7 +95,11 @@ fn cart_pendulum_with_bryson_weights() {
     let mut eig: Vec<f64> = ac.complex_eigenvalues().iter().map(|z| z.norm()).collect();
     eig.sort_by(f64::total_cmp);
     for (m, e) in d.modes.iter().zip(&eig) {
-        assert!((m.natural_frequency - e).abs() < 1e-9 * e, "{} vs {e}", m.natural_frequency);
+        assert!(
+            (m.natural_frequency - e).abs() < 1e-9 * e,
+            "{} vs {e}",
+            m.natural_frequency
+        );
     }
     // the pendulum (w = sqrt(g (mt + mp) / (mt l)) = 2.30 rad/s open loop) gets damped
     assert!(d.min_damping_ratio() > 0.1, "{}", d.min_damping_ratio());
@@ -106,7 +125,10 @@ fn free_trolley_travel_is_named_as_undetectable() {
         }
         other => panic!("{other:?}"),
     }
-    assert!(e.to_string().contains("y (trolley travel) (state 0)"), "{e}");
+    assert!(
+        e.to_string().contains("y (trolley travel) (state 0)"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -144,7 +166,10 @@ fn undriven_swing_is_named_as_not_stabilizable() {
 fn weights_are_checked() {
     let (a, b) = double_integrator();
     let short = LqrWeights::bryson(&[("y", 1.0)], &[("u", 1.0)]).unwrap();
-    assert!(matches!(lqr(&a, &b, &short), Err(ControlError::Dimension { .. })));
+    assert!(matches!(
+        lqr(&a, &b, &short),
+        Err(ControlError::Dimension { .. })
+    ));
     let no_input_cost = LqrWeights {
         states: vec![Weight::value("y", 1.0), Weight::value("y'", 1.0)],
         inputs: vec![Weight::value("u", 0.0)],
@@ -157,7 +182,10 @@ fn weights_are_checked() {
         states: vec![Weight::value("y", -1.0), Weight::value("y'", 1.0)],
         inputs: vec![Weight::value("u", 1.0)],
     };
-    assert!(matches!(lqr(&a, &b, &negative), Err(ControlError::BadParameter { .. })));
+    assert!(matches!(
+        lqr(&a, &b, &negative),
+        Err(ControlError::BadParameter { .. })
+    ));
     // full matrices with a cross term go through lqr_matrices
     let q = DMatrix::identity(2, 2);
     let r = DMatrix::identity(1, 1);

@@ -3,8 +3,7 @@
 //! residuals of random systems, badly scaled data, and every error it must report.
 
 use harbor::control::{
-    CareOptions, ControlError, care, care_newton_kleinman, care_residual, care_with,
-    solve_lyapunov,
+    CareOptions, ControlError, care, care_newton_kleinman, care_residual, care_with, solve_lyapunov,
 };
 use nalgebra::{DMatrix, SymmetricEigen};
 use proptest::prelude::*;
@@ -74,6 +73,7 @@ fn lyapunov_sep(ac: &DMatrix<f64>) -> f64 {
 /// L(X) = Ac^T X + X Ac at p1, L(p2 - p1) = Res(p2) - Res(p1) + second order, so
 /// ||p2 - p1|| <= (||Res(p1)|| + ||Res(p2)||) / sep(L), each residual counted with its own
 /// rounding floor (4 eps times the size of its terms). Returns the ratio to that bound.
+#[allow(clippy::too_many_arguments)]
 fn disagreement_over_bound(
     a: &DMatrix<f64>,
     b: &DMatrix<f64>,
@@ -86,7 +86,11 @@ fn disagreement_over_bound(
 ) -> f64 {
     let floor = |p: &DMatrix<f64>| {
         let (abs, rel) = care_residual(a, b, q, r, nc, p).unwrap();
-        let size = if rel > 0.0 { abs / rel } else { q.norm() + a.norm() * p.norm() };
+        let size = if rel > 0.0 {
+            abs / rel
+        } else {
+            q.norm() + a.norm() * p.norm()
+        };
         abs + 4.0 * f64::EPSILON * size
     };
     let sep = lyapunov_sep(&(a - b * k1));
@@ -156,7 +160,8 @@ fn lyapunov_matches_the_kronecker_solve_with_complex_eigenvalues() {
         let xk = lyapunov_kronecker(&a, &c);
         let err = (&x - &xk).norm() / xk.norm();
         assert!(err < 1e-11, "seed {seed}: relative difference {err:e}");
-        let res = (a.transpose() * &x + &x * &a + &c).norm() / (c.norm() + 2.0 * a.norm() * x.norm());
+        let res =
+            (a.transpose() * &x + &x * &a + &c).norm() / (c.norm() + 2.0 * a.norm() * x.norm());
         assert!(res < 1e-14, "seed {seed}: residual {res:e}");
     }
 }
@@ -166,17 +171,26 @@ fn lyapunov_reports_a_singular_operator() {
     // eigenvalues +-1 add up to zero
     let a = diag(&[1.0, -1.0]);
     let c = DMatrix::identity(2, 2);
-    assert!(matches!(solve_lyapunov(&a, &c), Err(ControlError::Singular { .. })));
+    assert!(matches!(
+        solve_lyapunov(&a, &c),
+        Err(ControlError::Singular { .. })
+    ));
     // a centre (+-i) too
     let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -1.0, 0.0]);
-    assert!(matches!(solve_lyapunov(&a, &c), Err(ControlError::Singular { .. })));
+    assert!(matches!(
+        solve_lyapunov(&a, &c),
+        Err(ControlError::Singular { .. })
+    ));
 }
 
 #[test]
 fn lyapunov_rejects_bad_input() {
     let a = DMatrix::identity(2, 2) * -1.0;
     let c = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 0.0, 1.0]);
-    assert!(matches!(solve_lyapunov(&a, &c), Err(ControlError::NotSymmetric { .. })));
+    assert!(matches!(
+        solve_lyapunov(&a, &c),
+        Err(ControlError::NotSymmetric { .. })
+    ));
     let mut a2 = a.clone();
     a2[(1, 0)] = f64::NAN;
     match solve_lyapunov(&a2, &DMatrix::identity(2, 2)) {
@@ -245,7 +259,12 @@ proptest! {
 fn double_integrator_closed_form() {
     // y'' = u, Q = diag(q1, q2), R = r:
     // p12 = sqrt(q1 r), p22 = sqrt(r (q2 + 2 p12)), p11 = p12 p22 / r
-    for &(q1, q2, r) in &[(1.0, 1.0, 1.0), (4.0, 0.0, 1.0), (1e4, 1.0, 1e-6), (1e-4, 1e2, 10.0)] {
+    for &(q1, q2, r) in &[
+        (1.0, 1.0, 1.0),
+        (4.0, 0.0, 1.0),
+        (1e4, 1.0, 1e-6),
+        (1e-4, 1e2, 10.0),
+    ] {
         let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]);
         let b = DMatrix::from_row_slice(2, 1, &[0.0, 1.0]);
         let s = care(&a, &b, &diag(&[q1, q2]), &diag(&[r]), None).unwrap();
@@ -254,12 +273,16 @@ fn double_integrator_closed_form() {
         let p11 = p12 * p22 / r;
         let want = DMatrix::from_row_slice(2, 2, &[p11, p12, p12, p22]);
         let err = (&s.p - &want).abs().component_div(&want.abs()).max();
-        assert!(err < 1e-11, "q1 {q1} q2 {q2} r {r}: entrywise error {err:e}\n{}", s.p);
+        assert!(
+            err < 1e-11,
+            "q1 {q1} q2 {q2} r {r}: entrywise error {err:e}\n{}",
+            s.p
+        );
         assert!(s.relative_residual < 1e-13, "{:e}", s.relative_residual);
         // K = (sqrt(q1 / r), sqrt((q2 + 2 sqrt(q1 r)) / r))
         let kw = [(q1 / r).sqrt(), ((q2 + 2.0 * (q1 * r).sqrt()) / r).sqrt()];
-        for j in 0..2 {
-            assert!((s.k[(0, j)] - kw[j]).abs() < 1e-11 * kw[j]);
+        for (j, kj) in kw.iter().enumerate() {
+            assert!((s.k[(0, j)] - kj).abs() < 1e-11 * kj);
         }
     }
 }
@@ -272,7 +295,14 @@ fn mass_spring_damper_closed_form() {
     // p11 = w p22 + d p12 + beta^2 p12 p22 / r.
     for &(mass, c, k, q1, q2, r) in &[
         (1.0, 0.2, 4.0, 1.0, 1.0, 1.0),
-        (26000.0, 0.0, 26000.0 * 9.81 / 8.0, 1.0 / 0.25, 1.0, 1.0 / 4e4f64.powi(2)),
+        (
+            26000.0,
+            0.0,
+            26000.0 * 9.81 / 8.0,
+            1.0 / 0.25,
+            1.0,
+            1.0 / 4e4f64.powi(2),
+        ),
         (2.0, 5.0, 0.5, 100.0, 0.0, 1e-3),
     ] {
         let (w, d, beta) = (k / mass, c / mass, 1.0 / mass);
@@ -391,25 +421,60 @@ fn cart_pendulum_in_si_units() {
         4,
         4,
         &[
-            0.0, 0.0, 1.0, 0.0, //
-            0.0, 0.0, 0.0, 1.0, //
-            0.0, mp * g / mt, 0.0, 0.0, //
-            0.0, -(mt + mp) * g / (mt * l), 0.0, 0.0,
+            0.0,
+            0.0,
+            1.0,
+            0.0, //
+            0.0,
+            0.0,
+            0.0,
+            1.0, //
+            0.0,
+            mp * g / mt,
+            0.0,
+            0.0, //
+            0.0,
+            -(mt + mp) * g / (mt * l),
+            0.0,
+            0.0,
         ],
     );
     let b = DMatrix::from_row_slice(4, 1, &[0.0, 0.0, 1.0 / mt, -1.0 / (mt * l)]);
-    let q = diag(&[1.0 / 0.5f64.powi(2), 1.0 / 0.02f64.powi(2), 1.0, 1.0 / 0.05f64.powi(2)]);
+    let q = diag(&[
+        1.0 / 0.5f64.powi(2),
+        1.0 / 0.02f64.powi(2),
+        1.0,
+        1.0 / 0.05f64.powi(2),
+    ]);
     let r = diag(&[1.0 / 4e4f64.powi(2)]);
     let s = care(&a, &b, &q, &r, None).unwrap();
     assert!(s.relative_residual < 1e-13, "{:e}", s.relative_residual);
     assert!(s.closed_loop_eigenvalues.iter().all(|z| z.re < 0.0));
     let lyap = closed_loop_lyapunov_residual(&a, &b, &q, &r, None, &s.p, &s.k);
     assert!(lyap < 1e-13, "{lyap:e}");
-    let nk = care_newton_kleinman(&a, &b, &q, &r, None, &bass_gain(&a, &b), &CareOptions::default())
-        .unwrap();
+    let nk = care_newton_kleinman(
+        &a,
+        &b,
+        &q,
+        &r,
+        None,
+        &bass_gain(&a, &b),
+        &CareOptions::default(),
+    )
+    .unwrap();
     assert!((&nk.p - &s.p).norm() < 1e-10 * s.p.norm());
-    let raw = care_with(&a, &b, &q, &r, None, &CareOptions { balance: false, ..Default::default() })
-        .unwrap();
+    let raw = care_with(
+        &a,
+        &b,
+        &q,
+        &r,
+        None,
+        &CareOptions {
+            balance: false,
+            ..Default::default()
+        },
+    )
+    .unwrap();
     assert!((&raw.p - &s.p).norm() < 1e-9 * s.p.norm());
 }
 
@@ -451,7 +516,10 @@ fn second_pendulum_without_a_drive_is_not_stabilizable() {
     match care(&a, &b, &q, &diag(&[1e-9]), None) {
         Err(ControlError::NotStabilizable { eigenvalue, state }) => {
             assert!(eigenvalue.re.abs() < 1e-9, "{eigenvalue}");
-            assert!((eigenvalue.im.abs() - w2.sqrt()).abs() < 1e-9, "{eigenvalue}");
+            assert!(
+                (eigenvalue.im.abs() - w2.sqrt()).abs() < 1e-9,
+                "{eigenvalue}"
+            );
             assert!(state.index == 2 || state.index == 5, "{state}");
         }
         other => panic!("{other:?}"),
@@ -538,13 +606,21 @@ fn non_finite_and_misshapen_input_is_named() {
     a[(1, 0)] = f64::INFINITY;
     let e = care(&a, &b, &q, &r, None).unwrap_err();
     match &e {
-        ControlError::NonFinite { what, row: 1, col: 0, .. } => assert!(what.contains("A")),
+        ControlError::NonFinite {
+            what,
+            row: 1,
+            col: 0,
+            ..
+        } => assert!(what.contains("A")),
         other => panic!("{other:?}"),
     }
     a[(1, 0)] = 0.0;
     let mut r_nan = r.clone();
     r_nan[(0, 0)] = f64::NAN;
-    assert!(matches!(care(&a, &b, &q, &r_nan, None), Err(ControlError::NonFinite { .. })));
+    assert!(matches!(
+        care(&a, &b, &q, &r_nan, None),
+        Err(ControlError::NonFinite { .. })
+    ));
     assert!(matches!(
         care(&a, &DMatrix::zeros(3, 1), &q, &r, None),
         Err(ControlError::Dimension { .. })

@@ -2,9 +2,7 @@
 //! x'' + 2 zeta w x' + w^2 x = w^2 r(t) (the load under a trolley at r, linearized), solved
 //! analytically for steps and with a fine RK4 written here for smooth moves.
 
-use harbor::control::{
-    ControlError, Impulse, MinimumJerk, Profile, Shaped, Shaper, Trapezoid,
-};
+use harbor::control::{ControlError, Impulse, MinimumJerk, Profile, Shaped, Shaper, Trapezoid};
 use proptest::prelude::*;
 use std::f64::consts::PI;
 
@@ -60,7 +58,10 @@ fn rk4_residual(profile: &dyn Profile, w: f64, zeta: f64, h: f64) -> (f64, f64) 
         v += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
         worst = worst.max((x - r(t + h)).abs());
     }
-    (envelope(w, zeta, x, v, profile.sample(t_end).position), worst)
+    (
+        envelope(w, zeta, x, v, profile.sample(t_end).position),
+        worst,
+    )
 }
 
 #[test]
@@ -68,7 +69,13 @@ fn zv_and_zvd_closed_forms() {
     let w = 1.107;
     let zv = Shaper::zv(w, 0.0).unwrap();
     assert_eq!(zv.impulses().len(), 2);
-    assert_eq!(zv.impulses()[0], Impulse { time: 0.0, amplitude: 0.5 });
+    assert_eq!(
+        zv.impulses()[0],
+        Impulse {
+            time: 0.0,
+            amplitude: 0.5
+        }
+    );
     assert!((zv.impulses()[1].time - PI / w).abs() < 1e-15);
     assert_eq!(zv.impulses()[1].amplitude, 0.5);
     let zeta = 0.1;
@@ -123,7 +130,10 @@ fn insensitivity_curves() {
         assert!((v_zvd - c * c).abs() < 1e-12, "ZVD at {r}");
         // and the oscillator itself agrees with the formula
         let sim = shaped_step_residual(&zv, r * w, 0.0, zv.duration() + 1.0);
-        assert!((sim - v_zv).abs() < 1e-12, "ZV simulated at {r}: {sim} vs {v_zv}");
+        assert!(
+            (sim - v_zv).abs() < 1e-12,
+            "ZV simulated at {r}: {sim} vs {v_zv}"
+        );
     }
     for r in [0.9, 1.1] {
         let v_zv = zv.residual_vibration(r * w, 0.0).unwrap();
@@ -151,7 +161,10 @@ fn trolley_move_of_10_m_in_20_s() {
     // bases chosen to finish by 20 s
     let trap = Trapezoid::new(0.0, 10.0, 20.0, 2.0).unwrap();
     let (unshaped, swing_unshaped) = rk4_residual(&trap, w, 0.0, 1e-3);
-    let zv_move = Shaped::new(Trapezoid::new(0.0, 10.0, 20.0 - zv.duration(), 2.0).unwrap(), zv.clone());
+    let zv_move = Shaped::new(
+        Trapezoid::new(0.0, 10.0, 20.0 - zv.duration(), 2.0).unwrap(),
+        zv.clone(),
+    );
     let (shaped, swing_shaped) = rk4_residual(&zv_move, w, 0.0, 1e-3);
     let zvd_move = Shaped::new(
         Trapezoid::new(0.0, 10.0, 20.0 - zvd.duration(), 2.0).unwrap(),
@@ -163,7 +176,10 @@ fn trolley_move_of_10_m_in_20_s() {
          (largest {swing_unshaped:.4} m on the way), ZV {shaped:.2e} m (largest {swing_shaped:.4} m), ZVD {shaped_zvd:.2e} m"
     );
     assert!(unshaped > 0.1, "{unshaped}");
-    assert!(shaped < 1e-6 && shaped_zvd < 1e-6, "{shaped:e} {shaped_zvd:e}");
+    assert!(
+        shaped < 1e-6 && shaped_zvd < 1e-6,
+        "{shaped:e} {shaped_zvd:e}"
+    );
     assert!((zv_move.duration() - 20.0).abs() < 1e-12);
     let end = zv_move.sample(20.0);
     assert!((end.position - 10.0).abs() < 1e-12 && end.velocity.abs() < 1e-12);
@@ -175,7 +191,10 @@ fn trolley_move_of_10_m_in_20_s() {
         let (base, _) = rk4_residual(&zv_move.base, wa, 0.0, 1e-3);
         let (res, _) = rk4_residual(&zv_move, wa, 0.0, 1e-3);
         let v = zv.residual_vibration(wa, 0.0).unwrap();
-        assert!((res - v * base).abs() < 1e-6 * base.max(1e-3), "l {l}: {res} vs {v} x {base}");
+        assert!(
+            (res - v * base).abs() < 1e-6 * base.max(1e-3),
+            "l {l}: {res} vs {v} x {base}"
+        );
     }
 }
 
@@ -191,7 +210,11 @@ fn damped_plant_shaped_residual_matches_the_formula() {
         // each measured when it ends (the shaped move zv.duration() later): V includes the
         // decay over the shaper's duration
         let v = zv.residual_vibration(r * w, zeta).unwrap();
-        assert!((s - v * b).abs() < 1e-8 + 1e-6 * b, "r {r}: {s} vs {}", v * b);
+        assert!(
+            (s - v * b).abs() < 1e-8 + 1e-6 * b,
+            "r {r}: {s} vs {}",
+            v * b
+        );
     }
 }
 
@@ -235,9 +258,22 @@ proptest! {
 
 #[test]
 fn bad_parameters_are_named() {
-    for (w, z) in [(0.0, 0.0), (-1.0, 0.0), (f64::NAN, 0.0), (1.0, 1.0), (1.0, -0.1), (1.0, f64::NAN)] {
-        assert!(matches!(Shaper::zv(w, z), Err(ControlError::BadParameter { .. })), "{w} {z}");
-        assert!(matches!(Shaper::zvd(w, z), Err(ControlError::BadParameter { .. })));
+    for (w, z) in [
+        (0.0, 0.0),
+        (-1.0, 0.0),
+        (f64::NAN, 0.0),
+        (1.0, 1.0),
+        (1.0, -0.1),
+        (1.0, f64::NAN),
+    ] {
+        assert!(
+            matches!(Shaper::zv(w, z), Err(ControlError::BadParameter { .. })),
+            "{w} {z}"
+        );
+        assert!(matches!(
+            Shaper::zvd(w, z),
+            Err(ControlError::BadParameter { .. })
+        ));
     }
     assert!(Trapezoid::new(0.0, 10.0, 20.0, 10.5).is_err());
     assert!(Trapezoid::new(0.0, 10.0, 20.0, 0.0).is_err());
@@ -246,21 +282,39 @@ fn bad_parameters_are_named() {
     assert!(MinimumJerk::new(f64::INFINITY, 1.0, 1.0).is_err());
     assert!(Shaper::from_impulses(vec![]).is_err());
     let bad_sum = vec![
-        Impulse { time: 0.0, amplitude: 0.5 },
-        Impulse { time: 1.0, amplitude: 0.6 },
+        Impulse {
+            time: 0.0,
+            amplitude: 0.5,
+        },
+        Impulse {
+            time: 1.0,
+            amplitude: 0.6,
+        },
     ];
     match Shaper::from_impulses(bad_sum) {
         Err(ControlError::BadParameter { what, .. }) => assert!(what.contains("sum")),
         other => panic!("{other:?}"),
     }
     let unordered = vec![
-        Impulse { time: 0.0, amplitude: 0.5 },
-        Impulse { time: 0.0, amplitude: 0.5 },
+        Impulse {
+            time: 0.0,
+            amplitude: 0.5,
+        },
+        Impulse {
+            time: 0.0,
+            amplitude: 0.5,
+        },
     ];
     assert!(Shaper::from_impulses(unordered).is_err());
     let ok = Shaper::from_impulses(vec![
-        Impulse { time: 0.0, amplitude: 0.25 },
-        Impulse { time: 2.0, amplitude: 0.75 },
+        Impulse {
+            time: 0.0,
+            amplitude: 0.25,
+        },
+        Impulse {
+            time: 2.0,
+            amplitude: 0.75,
+        },
     ])
     .unwrap();
     assert_eq!(ok.duration(), 2.0);

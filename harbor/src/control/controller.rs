@@ -86,7 +86,7 @@ fn check_call(
             got: u.len().to_string(),
         });
     }
-    check_finite_slice(&format!("{who}: state x"), x)
+    check_finite_slice(|| format!("{who}: state x"), x)
 }
 
 /// Every input zero. (The trolley "held" by its brake is a constraint of the model, not a
@@ -181,9 +181,10 @@ impl Controller for Pd {
         check_call("PD controller", 2 * self.n_q, self.input_count(), x, u)?;
         u.fill(0.0);
         for t in &self.terms {
-            u[t.input] += -t.kp * (x[t.coordinate] - t.set_point) - t.kd * x[self.n_q + t.coordinate];
+            u[t.input] +=
+                -t.kp * (x[t.coordinate] - t.set_point) - t.kd * x[self.n_q + t.coordinate];
         }
-        check_finite_slice("PD controller: output u", u)?;
+        check_finite_slice(|| "PD controller: output u".into(), u)?;
         self.limits.apply(&x[..self.n_q], u);
         Ok(())
     }
@@ -240,14 +241,14 @@ impl AxisMove {
         coordinate: usize,
         profile: Arc<dyn Profile>,
     ) -> Result<Self, ControlError> {
-        if rest.is_empty() || rest.len() % 2 != 0 || coordinate >= rest.len() / 2 {
+        if rest.is_empty() || !rest.len().is_multiple_of(2) || coordinate >= rest.len() / 2 {
             return Err(ControlError::Dimension {
                 what: "axis move: rest state (q, q') and coordinate".into(),
                 expected: "an even, non-zero length 2 n_q and a coordinate < n_q".into(),
                 got: format!("length {}, coordinate {coordinate}", rest.len()),
             });
         }
-        check_finite_slice("axis move: rest state", &rest)?;
+        check_finite_slice(|| "axis move: rest state".into(), &rest)?;
         let n_q = rest.len() / 2;
         Ok(Self {
             rest,
@@ -329,7 +330,11 @@ impl ShipFeedforward {
     /// count alike; scale the rows of B and E before the call to weigh them otherwise.
     /// B must have independent columns.
     pub fn static_cancellation(b: &DMatrix<f64>, e: &DMatrix<f64>) -> Result<Self, ControlError> {
-        if e.nrows() != b.nrows() || e.ncols() % 3 != 0 || e.ncols() == 0 || b.ncols() == 0 {
+        if e.nrows() != b.nrows()
+            || !e.ncols().is_multiple_of(3)
+            || e.ncols() == 0
+            || b.ncols() == 0
+        {
             return Err(ControlError::Dimension {
                 what: "ship feedforward: B and E".into(),
                 expected: "the same rows, E with 3 n_s columns".into(),
@@ -350,15 +355,15 @@ impl ShipFeedforward {
         if !(smin > 1e-12 * smax) {
             return Err(ControlError::Singular {
                 what: "ship feedforward: B".into(),
-                detail: format!(
-                    "its columns are dependent (singular values {smax:e} .. {smin:e})"
-                ),
+                detail: format!("its columns are dependent (singular values {smax:e} .. {smin:e})"),
             });
         }
-        let pinv = svd.pseudo_inverse(0.0).map_err(|m| ControlError::Singular {
-            what: "ship feedforward: B".into(),
-            detail: m.to_string(),
-        })?;
+        let pinv = svd
+            .pseudo_inverse(0.0)
+            .map_err(|m| ControlError::Singular {
+                what: "ship feedforward: B".into(),
+                detail: m.to_string(),
+            })?;
         Self::new(-(pinv * e), e.ncols() / 3)
     }
 
@@ -405,8 +410,7 @@ impl Lqr {
 
     /// Tracks `reference` instead of x = 0.
     pub fn with_reference(mut self, reference: Arc<dyn Reference>) -> Result<Self, ControlError> {
-        if reference.state_count() != self.k.ncols() || reference.input_count() != self.k.nrows()
-        {
+        if reference.state_count() != self.k.ncols() || reference.input_count() != self.k.nrows() {
             return Err(ControlError::Dimension {
                 what: "LQR controller: reference (states, inputs)".into(),
                 expected: format!("({}, {})", self.k.ncols(), self.k.nrows()),
@@ -453,8 +457,14 @@ impl Controller for Lqr {
         check_call("LQR controller", nx, m, x, u)?;
         if let Some(r) = &self.reference {
             r.sample(t, &mut self.x_ref, &mut self.u_ref);
-            check_finite_slice("LQR controller: reference state x_ref(t)", &self.x_ref)?;
-            check_finite_slice("LQR controller: reference input u_ref(t)", &self.u_ref)?;
+            check_finite_slice(
+                || "LQR controller: reference state x_ref(t)".into(),
+                &self.x_ref,
+            )?;
+            check_finite_slice(
+                || "LQR controller: reference input u_ref(t)".into(),
+                &self.u_ref,
+            )?;
         }
         for (i, ui) in u.iter_mut().enumerate() {
             let mut s = self.u_ref[i];
@@ -474,7 +484,7 @@ impl Controller for Lqr {
                         got: v.len().to_string(),
                     });
                 }
-                check_finite_slice(&format!("LQR controller: ship motion {what}"), v)?;
+                check_finite_slice(|| format!("LQR controller: ship motion {what}"), v)?;
             }
             for (i, ui) in u.iter_mut().enumerate() {
                 let mut s = 0.0;
@@ -486,7 +496,7 @@ impl Controller for Lqr {
                 *ui += s;
             }
         }
-        check_finite_slice("LQR controller: output u", u)?;
+        check_finite_slice(|| "LQR controller: output u".into(), u)?;
         self.limits.apply(&x[..self.n_q], u);
         Ok(())
     }

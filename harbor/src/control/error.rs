@@ -61,11 +61,17 @@ pub enum ControlError {
     },
     /// The mode `eigenvalue` of A (Re >= 0) cannot be moved by the inputs (PBH test);
     /// `state` is the state the mode's left eigenvector weighs most.
-    NotStabilizable { eigenvalue: Complex<f64>, state: Named },
+    NotStabilizable {
+        eigenvalue: Complex<f64>,
+        state: Named,
+    },
     /// The mode `eigenvalue` of A on the imaginary axis is not seen by the state weight Q
     /// (PBH test on (Q^(1/2), A)): no stabilizing solution exists; `state` is the state the
     /// mode moves most. Weight that state (or its rate).
-    NotDetectable { eigenvalue: Complex<f64>, state: Named },
+    NotDetectable {
+        eigenvalue: Complex<f64>,
+        state: Named,
+    },
     /// An iteration (`method`) did not converge in `iterations` steps; `detail` says how far.
     NoConvergence {
         method: String,
@@ -94,7 +100,10 @@ impl fmt::Display for ControlError {
                 row,
                 col,
                 value,
-            } => write!(f, "{what}: entry ({row}, {col}) is {value}, not a finite number"),
+            } => write!(
+                f,
+                "{what}: entry ({row}, {col}) is {value}, not a finite number"
+            ),
             Self::NotSymmetric {
                 what,
                 row,
@@ -154,6 +163,11 @@ pub(crate) fn fmt_complex(z: Complex<f64>) -> String {
     if z.im == 0.0 {
         format!("{:.6e}", z.re)
     } else {
-        format!("{:.6e} {} {:.6e} i", z.re, if z.im < 0.0 { '-' } else { '+' }, z.im.abs())
+        format!(
+            "{:.6e} {} {:.6e} i",
+            z.re,
+            if z.im < 0.0 { '-' } else { '+' },
+            z.im.abs()
+        )
     }
 }

@@ -133,12 +133,11 @@ impl DriveLimits {
         for (ui, l) in u.iter_mut().zip(&self.inputs) {
             let before = *ui;
             *ui = ui.clamp(-l.force_max, l.force_max);
-            if let Some(t) = &l.travel {
-                if let Some(&x) = q.get(t.coordinate) {
-                    if (x >= t.max && *ui > 0.0) || (x <= t.min && *ui < 0.0) {
-                        *ui = 0.0;
-                    }
-                }
+            if let Some(t) = &l.travel
+                && let Some(&x) = q.get(t.coordinate)
+                && ((x >= t.max && *ui > 0.0) || (x <= t.min && *ui < 0.0))
+            {
+                *ui = 0.0;
             }
             changed |= *ui != before;
         }

@@ -39,12 +39,16 @@ pub(crate) fn check_finite(what: &str, m: &DMatrix<f64>) -> Result<(), ControlEr
     Ok(())
 }
 
-/// Every entry of the slice is finite, or an error naming `what` and the index.
-pub(crate) fn check_finite_slice(what: &str, v: &[f64]) -> Result<(), ControlError> {
+/// Every entry of the slice is finite, or an error naming `what()` and the index (the name
+/// is built only on failure: this runs in the controllers' hot path).
+pub(crate) fn check_finite_slice(
+    what: impl FnOnce() -> String,
+    v: &[f64],
+) -> Result<(), ControlError> {
     match v.iter().position(|x| !x.is_finite()) {
         None => Ok(()),
         Some(i) => Err(ControlError::NonFinite {
-            what: what.to_string(),
+            what: what(),
             row: i,
             col: 0,
             value: v[i],
@@ -87,7 +91,9 @@ pub(crate) fn symmetrize(m: &mut DMatrix<f64>) {
 /// A deterministic orthogonal matrix (the Q of the QR factorization of a fixed pseudo-random
 /// matrix), to move a matrix on which the Schur iteration stalls to another basis.
 fn scrambler(n: usize, seed: u64) -> DMatrix<f64> {
-    let mut state = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+    let mut state = seed
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
     let m = DMatrix::from_fn(n, n, |_, _| {
         state = state
             .wrapping_mul(6364136223846793005)

@@ -13,6 +13,11 @@
 //! - [`limits`]: force saturation and travel limits;
 //! - [`controller`]: the [`Controller`] trait and its implementations `Off`, `Pd`, `Lqr`.
 
+// `!(x > 0.0)` is meant: it is true for NaN too, so one test rejects both.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+// Index loops read like the linear algebra they do.
+#![allow(clippy::needless_range_loop)]
+
 pub mod controller;
 mod error;
 pub mod limits;
@@ -28,5 +33,7 @@ pub use error::{ControlError, Named};
 pub use limits::{DriveLimits, InputLimit, TravelLimit};
 pub use linalg::solve_lyapunov;
 pub use lqr::{LqrDesign, LqrWeights, Mode, Weight, lqr, lqr_matrices, modes};
-pub use riccati::{CareOptions, CareSolution, care, care_newton_kleinman, care_residual, care_with};
+pub use riccati::{
+    CareOptions, CareSolution, care, care_newton_kleinman, care_residual, care_with,
+};
 pub use shaping::{Impulse, MinimumJerk, Profile, RefSample, Shaped, Shaper, Trapezoid};

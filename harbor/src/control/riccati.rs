@@ -165,9 +165,9 @@ fn prepare(
     let mut r_sym = r.clone();
     symmetrize(&mut r_sym);
     let r_eig = SymmetricEigen::new(r_sym.clone()).eigenvalues;
-    let (r_min, r_max) = r_eig
-        .iter()
-        .fold((f64::INFINITY, 0.0f64), |(lo, hi), &x| (lo.min(x), hi.max(x.abs())));
+    let (r_min, r_max) = r_eig.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &x| {
+        (lo.min(x), hi.max(x.abs()))
+    });
     if !(r_min > 0.0) || r_min <= 1e-14 * r_max {
         return Err(ControlError::NotPositiveDefinite {
             what: format!(
@@ -190,7 +190,8 @@ fn prepare(
     symmetrize(&mut qt);
     let q_eig = SymmetricEigen::new(qt.clone()).eigenvalues;
     let q_min = q_eig.iter().cloned().fold(f64::INFINITY, f64::min);
-    let q_scale = q_sym.norm() + n_cross.map_or(0.0, |nc| (nc * r_chol.solve(&nc.transpose())).norm());
+    let q_scale =
+        q_sym.norm() + n_cross.map_or(0.0, |nc| (nc * r_chol.solve(&nc.transpose())).norm());
     if q_min < -1e-10 * q_scale {
         return Err(ControlError::NotPositiveSemidefinite {
             what: if n_cross.is_some() {
@@ -397,8 +398,7 @@ fn full_residual(pr: &Problem, p: &DMatrix<f64>) -> (DMatrix<f64>, f64, f64) {
     symmetrize(&mut res);
     let abs = res.norm();
     let pn = p.norm();
-    let denom =
-        pr.q.norm() + 2.0 * (pr.a.norm() + (&pr.b * &k).norm()) * pn + ktrk.norm();
+    let denom = pr.q.norm() + 2.0 * (pr.a.norm() + (&pr.b * &k).norm()) * pn + ktrk.norm();
     let rel = if denom > 0.0 { abs / denom } else { abs };
     (k, abs, rel)
 }
@@ -449,7 +449,10 @@ fn finish(
     }
     let ac = &pr.a - &pr.b * &k;
     let closed = eigenvalues(&ac)?;
-    let max_re = closed.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
+    let max_re = closed
+        .iter()
+        .map(|z| z.re)
+        .fold(f64::NEG_INFINITY, f64::max);
     if !(max_re < 0.0) {
         return Err(ControlError::NotStabilizing {
             max_real_part: max_re,
