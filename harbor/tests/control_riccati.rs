@@ -640,3 +640,30 @@ fn non_finite_and_misshapen_input_is_named() {
         Err(ControlError::BadParameter { .. })
     ));
 }
+
+/// A cyclic permutation minus 2 I: the Francis double-shift iteration without exceptional
+/// shifts stalls on permutation matrices (nalgebra's does for the 4 x 4 shifted and the 6 x 6
+/// plain one); the solver must still answer, by a change of basis.
+#[test]
+fn lyapunov_and_care_on_a_cyclic_permutation() {
+    for n in [3usize, 4, 5, 6] {
+        let mut a = DMatrix::<f64>::zeros(n, n);
+        for i in 0..n {
+            a[((i + 1) % n, i)] = 1.0;
+        }
+        let shifted = &a - DMatrix::identity(n, n) * 2.0;
+        let c = DMatrix::identity(n, n);
+        let x = solve_lyapunov(&shifted, &c).unwrap();
+        let xk = lyapunov_kronecker(&shifted, &c);
+        assert!((&x - &xk).norm() < 1e-12 * xk.norm(), "n {n}");
+        // the permutation itself (eigenvalues on the unit circle) in a CARE
+        let mut b = DMatrix::<f64>::zeros(n, 1);
+        b[(0, 0)] = 1.0;
+        let s = care(&a, &b, &DMatrix::identity(n, n), &diag(&[1.0]), None).unwrap();
+        assert!(
+            s.relative_residual < 1e-13,
+            "n {n}: {:e}",
+            s.relative_residual
+        );
+    }
+}

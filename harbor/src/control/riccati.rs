@@ -53,6 +53,9 @@ use super::linalg::{
 };
 use nalgebra::{Cholesky, Complex, DMatrix, Dyn, SVD, SymmetricEigen};
 
+/// Sweeps per singular value allowed to nalgebra's SVD (0 would mean no limit).
+const SVD_MAX_ITER: usize = 200;
+
 /// Settings of [`care_with`]; `Default` is what [`care`] uses.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CareOptions {
@@ -284,13 +287,14 @@ fn pbh_checks(pr: &Problem) -> Result<(), ControlError> {
                 mat[(i, n + j)] = Complex::new(bb[(i, j)], 0.0);
             }
         }
-        let svd = SVD::try_new(mat, true, false, f64::EPSILON, 0).ok_or_else(|| {
-            ControlError::NoConvergence {
-                method: "the SVD of the PBH test".into(),
-                iterations: 0,
-                detail: "no convergence".into(),
-            }
-        })?;
+        let svd =
+            SVD::try_new(mat, true, false, f64::EPSILON, SVD_MAX_ITER * n).ok_or_else(|| {
+                ControlError::NoConvergence {
+                    method: "the SVD of the PBH test".into(),
+                    iterations: 0,
+                    detail: format!("no convergence in {} sweeps", SVD_MAX_ITER * n),
+                }
+            })?;
         let smin = svd.singular_values[n - 1];
         if smin <= rank_tol {
             let u = svd.u.as_ref().expect("u requested");
@@ -315,13 +319,13 @@ fn pbh_checks(pr: &Problem) -> Result<(), ControlError> {
                     mat[(n + r, j)] = Complex::new(cb[(r, j)], 0.0);
                 }
             }
-            let svd = SVD::try_new(mat, false, true, f64::EPSILON, 0).ok_or_else(|| {
-                ControlError::NoConvergence {
+            let svd = SVD::try_new(mat, false, true, f64::EPSILON, SVD_MAX_ITER * n).ok_or_else(
+                || ControlError::NoConvergence {
                     method: "the SVD of the PBH test".into(),
                     iterations: 0,
-                    detail: "no convergence".into(),
-                }
-            })?;
+                    detail: format!("no convergence in {} sweeps", SVD_MAX_ITER * n),
+                },
+            )?;
             let smin = svd.singular_values[n - 1];
             if smin <= rank_tol {
                 let vt = svd.v_t.as_ref().expect("v requested");
@@ -634,7 +638,7 @@ fn sign_function_p(
             rhs[(n + i, j)] = -z[(n + i, j)];
         }
     }
-    let svd = SVD::try_new(lhs, true, true, f64::EPSILON, 0).ok_or_else(|| {
+    let svd = SVD::try_new(lhs, true, true, f64::EPSILON, SVD_MAX_ITER * n).ok_or_else(|| {
         ControlError::NoConvergence {
             method: "the SVD of the sign function's subspace".into(),
             iterations: 0,
