@@ -7,7 +7,8 @@ use harbor::control::{
     Profile, Shaped, Shaper, ShipFeedforward, Trapezoid, lqr,
 };
 use harbor::sim::ode::{Method, OdeSystem, integrate};
-use harbor_eom::{ShipMotion, crane};
+use harbor_eom::crane;
+use harbor_eom::crane::Prescribed as ShipMotion;
 use nalgebra::{DMatrix, Vector3};
 use std::sync::Arc;
 
