@@ -206,10 +206,15 @@ impl Ctx<'_> {
 #[derive(Clone, Copy)]
 enum Ret {
     Scalar,
+    /// `[f64; k]`.
+    Array(usize),
     Vector,
     Matrix,
     MatrixAndVector,
-    Jacobians { ns: usize, nu: usize },
+    Jacobians {
+        ns: usize,
+        nu: usize,
+    },
 }
 
 /// One function to emit.
@@ -370,6 +375,10 @@ fn result_tokens(ctx: &Ctx<'_>, body: &Body, ret: Ret) -> (TokenStream, TokenStr
     };
     match ret {
         Ret::Scalar => (quote! { f64 }, quote! { #(#results)* }),
+        Ret::Array(k) => {
+            let k = proc_macro2::Literal::usize_unsuffixed(k);
+            (quote! { [f64; #k] }, quote! { [#(#results),*] })
+        }
         Ret::Vector => (vt, wrap(constructor(n, true), results)),
         Ret::Matrix => (mt, wrap(constructor(n, false), results)),
         Ret::MatrixAndVector => {
@@ -710,6 +719,32 @@ pub fn emit_system(
             },
         )?);
     }
+    let regular: Vec<Expr> = sys.regular.iter().map(|&g| crate::simplify(g)).collect();
+    fns.push(function(
+        &ctx,
+        FnSpec {
+            name: "regularity",
+            doc: formula_doc(
+                &format!(
+                    "The model's regularity conditions: functions that vanish where the mass \
+                     matrix is singular ({}); the equations hold while none changes sign.",
+                    if sys.notes.singular.is_empty() {
+                        "as the model states it"
+                    } else {
+                        &sys.notes.singular
+                    }
+                ),
+                &(1..=regular.len())
+                    .map(|i| format!("g{i}"))
+                    .collect::<Vec<_>>(),
+                &regular,
+            ),
+            args: pqs,
+            only_used: false,
+            outputs: outputs_of("g", &regular),
+            ret: Ret::Array(regular.len()),
+        },
+    )?);
     let has_f = eom.forcing.iter().any(|f| !f.is_zero());
     let mut forces_call = None;
     if has_f {
@@ -1091,6 +1126,12 @@ fn module_tokens(
         nlit(q_inputs.len()),
     );
     let nq = nlit(n);
+    let g_names: Vec<String> = sys
+        .regular
+        .iter()
+        .map(|&g| crate::simplify(g).to_string())
+        .collect();
+    let ng = nlit(g_names.len());
 
     // The trait impl: slices in, typed calls, slices out.
     let param_get: Vec<TokenStream> = sys
@@ -1238,6 +1279,8 @@ fn module_tokens(
         pub const PRESCRIBED: [crate::Quantity; #ns] = [#(#q_presc),*];
         /// The inputs, in order.
         pub const INPUTS: [crate::Quantity; #nu] = [#(#q_inputs),*];
+        /// The regularity conditions of [`regularity`], as formulas.
+        pub const REGULARITY: [&str; #ng] = [#(#g_names),*];
 
         /// The constants of the model.
         #[derive(Clone, Copy, Debug, PartialEq)]
@@ -1289,6 +1332,16 @@ fn module_tokens(
             }
             fn singular(&self) -> &'static str {
                 SINGULAR
+            }
+            fn regularity_conditions(&self) -> &'static [&'static str] {
+                &REGULARITY
+            }
+            fn regularity(&self, q: &[f64], s: &[f64], g: &mut [f64]) -> Result<(), EomError> {
+                let q_d = &[0.0; #nq][..];
+                #check_slices
+                crate::common::check_len(MODEL, "g", g.len(), #ng)?;
+                g.copy_from_slice(&regularity(#(#t_pqs),*));
+                Ok(())
             }
             fn parameter(&self, name: &str) -> Option<f64> {
                 match name {

@@ -170,6 +170,10 @@ pub struct System {
     pub dissipation: Expr,
     /// Forces and torques applied at points and bodies.
     pub loads: Vec<Load>,
+    /// Functions of q (and the parameters and prescribed motions) that vanish where the
+    /// mass matrix is singular, so that a simulator can stop where one changes sign
+    /// (`cos(theta)` for a pendulum): the validity conditions of the equations.
+    pub regular: Vec<Expr>,
     /// Prose for the emitted documentation.
     pub notes: Notes,
 }
@@ -386,6 +390,17 @@ impl System {
                 ..energy
             },
         )?;
+        for &g in &self.regular {
+            self.check_uses(
+                g,
+                Allowed {
+                    what: "a regularity condition",
+                    coordinate_order: Some(0),
+                    prescribed_order: 0,
+                    inputs: false,
+                },
+            )?;
+        }
         for load in &self.loads {
             let (place, value, place_allowed) = match load {
                 Load::Force { point, force } => (

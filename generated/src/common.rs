@@ -382,6 +382,12 @@ pub trait Model: std::fmt::Debug + Send + Sync {
     fn inputs(&self) -> &'static [Quantity];
     /// Where the mass matrix is singular, as the model states it.
     fn singular(&self) -> &'static str;
+    /// The regularity conditions as formulas: functions that vanish where the mass
+    /// matrix is singular.
+    fn regularity_conditions(&self) -> &'static [&'static str];
+    /// The values of the regularity conditions at (q, s): the equations hold while none
+    /// of them changes sign.
+    fn regularity(&self, q: &[f64], s: &[f64], g: &mut [f64]) -> Result<(), EomError>;
     /// The value of parameter `name`.
     fn parameter(&self, name: &str) -> Option<f64>;
     /// Sets parameter `name`.

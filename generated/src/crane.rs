@@ -86,6 +86,8 @@ pub const INPUTS: [crate::Quantity; 1] = [
         doc: "Force f_y on the trolley along the boom",
     },
 ];
+/// The regularity conditions of [`regularity`], as formulas.
+pub const REGULARITY: [&str; 1] = ["cos(theta)"];
 /// The constants of the model.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params {
@@ -763,6 +765,40 @@ fn potential_energy_in<L: crate::trig::Lanes>(
     let u_1 = (h * c_phi + y * s_phi) * c_psi;
     g * (m_p * (z - l * c_delta * c_theta - u_0 + u_1) + m_t * (z - u_0 + u_1))
 }
+/// The model's regularity conditions: functions that vanish where the mass matrix is singular (theta = +-90 deg, the load level with the trolley, or a non-positive mass or length); the equations hold while none changes sign.
+///
+/// ```text
+/// g1 = cos(theta)
+/// ```
+pub fn regularity(_p: &Params, q: &Vector3<f64>, _s: &Prescribed) -> [f64; 1] {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(lanes) = crate::trig::Avx2::detect() {
+        return unsafe { regularity_avx2(lanes, _p, q, _s) };
+    }
+    regularity_in(crate::trig::Baseline, _p, q, _s)
+}
+/// [`regularity`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn regularity_avx2(
+    lanes: crate::trig::Avx2,
+    _p: &Params,
+    q: &Vector3<f64>,
+    _s: &Prescribed,
+) -> [f64; 1] {
+    regularity_in(lanes, _p, q, _s)
+}
+#[inline(always)]
+fn regularity_in<L: crate::trig::Lanes>(
+    lanes: L,
+    _p: &Params,
+    q: &Vector3<f64>,
+    _s: &Prescribed,
+) -> [f64; 1] {
+    let theta = q[1];
+    let (_, c_theta) = lanes.sin_cos(theta);
+    [c_theta]
+}
 /// The generalized forces f of `M q'' + c = f`: the applied forces, the virtual work of the applied loads and -dD/dq' of the dissipation.
 ///
 /// ```text
@@ -1217,6 +1253,42 @@ impl crate::Model for Params {
     }
     fn singular(&self) -> &'static str {
         SINGULAR
+    }
+    fn regularity_conditions(&self) -> &'static [&'static str] {
+        &REGULARITY
+    }
+    fn regularity(&self, q: &[f64], s: &[f64], g: &mut [f64]) -> Result<(), EomError> {
+        let q_d = &[0.0; 3][..];
+        let model = MODEL;
+        crate::common::check_len(model, "q", q.len(), 3)?;
+        crate::common::check_len(model, "q_d", q_d.len(), 3)?;
+        crate::common::check_len(model, "s", s.len(), 9)?;
+        crate::common::check_finite_slice(
+            &["m_t", "m_p", "h", "l", "x", "g"],
+            &[self.m_t, self.m_p, self.h, self.l, self.x, self.g],
+        )?;
+        crate::common::check_finite_slice(&["y", "theta", "delta"], q)?;
+        crate::common::check_finite_slice(&["y_d", "theta_d", "delta_d"], q_d)?;
+        crate::common::check_finite_slice(
+            &["z", "z_d", "z_dd", "phi", "phi_d", "phi_dd", "psi", "psi_d", "psi_dd"],
+            s,
+        )?;
+        let q = Vector3::<f64>::from_column_slice(q);
+        let q_d = Vector3::<f64>::from_column_slice(q_d);
+        let s = Prescribed {
+            z: s[0],
+            z_d: s[1],
+            z_dd: s[2],
+            phi: s[3],
+            phi_d: s[4],
+            phi_dd: s[5],
+            psi: s[6],
+            psi_d: s[7],
+            psi_dd: s[8],
+        };
+        crate::common::check_len(MODEL, "g", g.len(), 1)?;
+        g.copy_from_slice(&regularity(self, &q, &s));
+        Ok(())
     }
     fn parameter(&self, name: &str) -> Option<f64> {
         match name {

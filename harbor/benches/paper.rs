@@ -3,10 +3,14 @@
 //! Run: `cargo bench -p harbor --bench paper`.
 
 use harbor::config::Scenario;
-use harbor::sim::eom::GeneratedCrane;
+use harbor::control::Off;
+use harbor::sim::hoist::Hoist;
+use harbor::sim::input::{Direct, MotionInput, Stepped};
 use harbor::sim::ode::{Method, integrate};
-use harbor::sim::run::{CraneSystem, Direct, Stepped, TrolleyLaw};
+use harbor::sim::plant::Plant;
+use harbor::sim::run::Options;
 use harbor::sim::{paper, scenario};
+use harbor_eom::Model;
 use std::time::Instant;
 
 fn best_of<T>(n: usize, mut f: impl FnMut() -> T) -> (f64, T) {
@@ -19,6 +23,29 @@ fn best_of<T>(n: usize, mut f: impl FnMut() -> T) -> (f64, T) {
         out = Some(r);
     }
     (best, out.expect("n > 0"))
+}
+
+/// RK4 over `n` steps of 0.01 s of the plant of `model` on `motion`, nothing recorded.
+fn bare<M: MotionInput>(model: &dyn Model, motion: M, n: usize, method: Method) -> usize {
+    let dim = 2 * model.coordinates().len();
+    let off = Off {
+        inputs: model.inputs().len(),
+        states: dim / 2 * 2,
+    };
+    let held = vec![false; dim / 2];
+    let mut plant = Plant::new(model, held, motion, Hoist::Constant(8.0), Box::new(off))
+        .expect("the plant builds");
+    integrate(
+        &mut plant,
+        0.0,
+        &vec![0.0; dim],
+        0.01,
+        n,
+        method,
+        |_, _, _, _| Ok(()),
+    )
+    .expect("the run succeeds")
+    .steps
 }
 
 fn main() {
@@ -39,91 +66,54 @@ fn main() {
         1e3 * t_vessel
     );
     println!(
-        "  three runs         {:8.1} ms  ({:.1} us per simulated second)",
+        "  crane, 3 motions   {:8.1} ms  ({:.1} us per simulated second)",
         1e3 * t_all,
         1e6 * t_all / simulated
+    );
+    let mut six = sc.clone();
+    six.crane.model = "crane6".into();
+    six.crane.damping = 0.01;
+    let (t_six, cases) = best_of(3, || paper::run_cases(&six, &vessel, &[1]).unwrap());
+    assert_eq!(cases.len(), 3);
+    println!(
+        "  crane6, 6 motions, zeta 1 % {:8.1} ms  ({:.1} us per simulated second)",
+        1e3 * t_six,
+        1e6 * t_six / simulated
+    );
+    let mut long = six.clone();
+    long.simulation.duration = 10_800.0;
+    long.output.interval = 0.1;
+    long.sea.heading = 45.0;
+    let long_motion = scenario::ship_motion(&long, &vessel).unwrap();
+    let (t_long, _) = best_of(1, || {
+        scenario::run_on(&long, &long_motion, Options::default()).unwrap()
+    });
+    println!(
+        "  crane6, one 3 h run (study case, serial) {:8.2} s",
+        t_long
     );
 
     // Where the time goes, one heading, serial.
     sc.sea.heading = 45.0;
-    let crane = GeneratedCrane::new(&sc.crane);
+    let setup = scenario::setup(&sc).unwrap();
+    let model = &*setup.model;
     let (t_motion, motion) = best_of(3, || scenario::ship_motion(&sc, &vessel).unwrap());
     let n = 60_000;
-    let (t_run, _) = best_of(3, || scenario::run_on(&sc, &crane, &motion).unwrap());
-    let (t_stepped, _) = best_of(3, || {
-        let mut sys = CraneSystem {
-            equations: &crane,
-            motion: Stepped::new(&motion, 0.0, 0.005),
-            law: TrolleyLaw::Free,
-        };
-        integrate(
-            &mut sys,
-            0.0,
-            [0.0; 6],
-            0.01,
-            n,
-            Method::Rk4 { step: 0.01 },
-            |_, _| {},
-        )
-        .unwrap()
+    let rk4 = Method::Rk4 { step: 0.01 };
+    let (t_run, _) = best_of(3, || {
+        scenario::run_on(&sc, &motion, Options::default()).unwrap()
     });
-    let (t_direct, _) = best_of(3, || {
-        let mut sys = CraneSystem {
-            equations: &crane,
-            motion: Direct(&motion),
-            law: TrolleyLaw::Free,
-        };
-        integrate(
-            &mut sys,
-            0.0,
-            [0.0; 6],
-            0.01,
-            n,
-            Method::Rk4 { step: 0.01 },
-            |_, _| {},
-        )
-        .unwrap()
-    });
-    let (t_eom, _) = best_of(3, || {
-        let s = motion.sample(1.0);
-        let mut sys = CraneSystem {
-            equations: &crane,
-            motion: move |_t: f64| s,
-            law: TrolleyLaw::Free,
-        };
-        integrate(
-            &mut sys,
-            0.0,
-            [0.0; 6],
-            0.01,
-            n,
-            Method::Rk4 { step: 0.01 },
-            |_, _| {},
-        )
-        .unwrap()
-    });
-    let (t_dopri, stats) = best_of(3, || {
-        let mut sys = CraneSystem {
-            equations: &crane,
-            motion: Direct(&motion),
-            law: TrolleyLaw::Free,
-        };
-        integrate(
-            &mut sys,
-            0.0,
-            [0.0; 6],
-            0.01,
-            n,
-            Method::DormandPrince {
-                rtol: 1e-8,
-                atol: 1e-10,
-                max_step: 0.1,
-            },
-            |_, _| {},
-        )
-        .unwrap()
-    });
-    println!("one heading (45 deg), serial:");
+    let (t_stepped, _) = best_of(3, || bare(model, Stepped::new(&motion, 0.0, 0.005), n, rk4));
+    let (t_direct, _) = best_of(3, || bare(model, Direct(&motion), n, rk4));
+    let frozen = motion.sample(1.0);
+    let (t_eom, _) = best_of(3, || bare(model, move |_t: f64| frozen, n, rk4));
+    let dopri = Method::DormandPrince {
+        rtol: 1e-8,
+        atol: 1e-10,
+        max_step: 0.1,
+    };
+    let (t_dopri, steps) = best_of(3, || bare(model, Direct(&motion), n, dopri));
+    println!("one heading (45 deg), crane, serial:");
     println!("  sea + RAOs setup   {:8.1} ms", 1e3 * t_motion);
     println!("  run_on (+ record)  {:8.1} ms", 1e3 * t_run);
     println!("  RK4, recurrence    {:8.1} ms", 1e3 * t_stepped);
@@ -133,10 +123,7 @@ fn main() {
         1e3 * t_eom
     );
     println!(
-        "  DOPRI5 direct      {:8.1} ms  ({} steps, {} rejected, {} evaluations)",
-        1e3 * t_dopri,
-        stats.steps,
-        stats.rejected,
-        stats.evaluations
+        "  DOPRI5 direct      {:8.1} ms  ({steps} steps)",
+        1e3 * t_dopri
     );
 }

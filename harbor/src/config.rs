@@ -1,16 +1,27 @@
 //! Scenario settings: a TOML file whose every field defaults to the paper's case.
 //!
 //! ```toml
-//! [crane]       # Table 1
-//! m_t = 6000.0  # trolley mass, kg
-//! m_p = 20000.0 # payload, kg
-//! h = 10.0      # crane height, m
-//! l = 8.0       # rope length, m
-//! x = 5.0       # gantry position, m
-//! g = 9.81      # m/s^2
+//! [crane]
+//! model = "crane"     # crane (3 ship motions), crane_held, crane6 (6 motions, hoisting,
+//!                     # damping): any model of the generated crate
+//! m_t = 6000.0        # trolley mass, kg (Table 1)
+//! m_p = 20000.0       # payload, kg
+//! h = 10.0            # crane height, m
+//! l = 8.0             # rope length, m (the initial one when hoisting)
+//! x = 5.0             # gantry position, m
+//! g = 9.81            # m/s^2
+//! damping = 0.0       # sway damping ratio zeta (crane6): b = 2 zeta m_p l^2 sqrt(g / l)
+//!
+//! [hoist]             # crane6 only: the rope length over time
+//! profile = "constant" # or "move": from crane.l to `to`
+//! to = 4.0            # m
+//! speed = 0.5         # m/s, at most
+//! accel = 0.2         # m/s^2, at most
+//! start = 10.0        # s
 //!
 //! [trolley]
-//! mode = "free"       # "free" (f_y = 0, the paper's case), "held" (locked), "pd"
+//! mode = "free"       # "free" (f_y = 0, the paper's case), "held" (locked), "pd";
+//!                     # the default is "held" for a model where y is a parameter
 //! y0 = 0.0            # initial (free, pd) or held (held) trolley position, m
 //! set_point = 0.0     # pd: target position, m
 //! kp = 26000.0        # pd: N/m
@@ -61,6 +72,7 @@ pub const T1_OVER_TP: f64 = 0.772;
 #[serde(deny_unknown_fields, default)]
 pub struct Scenario {
     pub crane: Crane,
+    pub hoist: HoistSettings,
     pub trolley: Trolley,
     pub vessel: Vessel,
     pub sea: Sea,
@@ -73,29 +85,70 @@ pub struct Scenario {
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct Crane {
+    /// The model of the generated crate (`harbor_eom::MODELS`).
+    pub model: String,
     pub m_t: f64,
     pub m_p: f64,
     pub h: f64,
     pub l: f64,
     pub x: f64,
     pub g: f64,
+    /// Sway damping ratio zeta.
+    pub damping: f64,
 }
 
 impl Default for Crane {
     fn default() -> Self {
         Self {
+            model: "crane".into(),
             m_t: 6000.0,
             m_p: 20000.0,
             h: 10.0,
             l: 8.0,
             x: 5.0,
             g: 9.81,
+            damping: 0.0,
+        }
+    }
+}
+
+/// How the rope length changes.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum HoistProfile {
+    /// l = crane.l throughout.
+    #[default]
+    Constant,
+    /// From crane.l to hoist.to.
+    Move,
+}
+
+/// The hoisting settings.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct HoistSettings {
+    pub profile: HoistProfile,
+    pub to: f64,
+    pub speed: f64,
+    pub accel: f64,
+    pub start: f64,
+}
+
+impl Default for HoistSettings {
+    fn default() -> Self {
+        // A container lowered by 4 m at a typical main-hoist speed with load.
+        Self {
+            profile: HoistProfile::Constant,
+            to: 4.0,
+            speed: 0.5,
+            accel: 0.2,
+            start: 10.0,
         }
     }
 }
 
 /// How the trolley moves.
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum TrolleyMode {
     /// f_y = 0: the paper's Section 3.
@@ -121,7 +174,8 @@ impl fmt::Display for TrolleyMode {
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct Trolley {
-    pub mode: TrolleyMode,
+    /// `None`: free where the trolley is a coordinate, held where it is a parameter.
+    pub mode: Option<TrolleyMode>,
     pub y0: f64,
     pub set_point: f64,
     pub kp: f64,
@@ -132,7 +186,7 @@ impl Default for Trolley {
     fn default() -> Self {
         // kp, kd: 1 rad/s and damping ratio 0.7 for the trolley and payload mass together.
         Self {
-            mode: TrolleyMode::Free,
+            mode: None,
             y0: 0.0,
             set_point: 0.0,
             kp: 26000.0,
@@ -238,7 +292,7 @@ impl Sea {
 }
 
 /// The integration method.
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum MethodName {
     #[default]
@@ -322,22 +376,11 @@ fn err(message: String) -> ConfigError {
     }
 }
 
-fn in_range(key: &str, v: f64, lo: f64, hi: f64, what: &str) -> Result<(), ConfigError> {
-    if v.is_finite() && v >= lo && v <= hi {
-        Ok(())
-    } else {
-        Err(err(format!("{key} = {v}: {what} (allowed {lo} to {hi})")))
-    }
-}
-
-fn positive(key: &str, v: f64, hi: f64) -> Result<(), ConfigError> {
-    if v.is_finite() && v > 0.0 && v <= hi {
-        Ok(())
-    } else {
-        Err(err(format!(
-            "{key} = {v}: must be positive and at most {hi}"
-        )))
-    }
+fn check(limit: crate::limits::Limit, key: &str, v: f64) -> Result<(), ConfigError> {
+    limit
+        .check(key, v)
+        .map(|_| ())
+        .map_err(|e| err(e.to_string()))
 }
 
 impl Scenario {
@@ -374,62 +417,117 @@ impl Scenario {
         Self::from_toml(&text, Some(path))
     }
 
-    /// Checks every value against its range; the error names the key.
+    /// Checks every value against its range (the shared [`crate::limits`]); the error names
+    /// the key.
     pub fn validate(&self) -> Result<(), ConfigError> {
+        use crate::limits as lim;
         let c = &self.crane;
-        positive("crane.m_t", c.m_t, 1e8)?;
-        positive("crane.m_p", c.m_p, 1e8)?;
-        positive("crane.h", c.h, 1e3)?;
-        positive("crane.l", c.l, 1e3)?;
-        in_range("crane.x", c.x, -1e3, 1e3, "gantry position")?;
-        positive("crane.g", c.g, 100.0)?;
+        if !harbor_eom::MODELS.contains(&c.model.as_str()) {
+            return Err(err(format!(
+                "crane.model = {:?}: not a model of the generated crate ({})",
+                c.model,
+                harbor_eom::MODELS.join(", ")
+            )));
+        }
+        check(lim::MASS, "crane.m_t", c.m_t)?;
+        check(lim::MASS, "crane.m_p", c.m_p)?;
+        check(lim::LENGTH, "crane.h", c.h)?;
+        check(lim::ROPE, "crane.l", c.l)?;
+        check(lim::POSITION, "crane.x", c.x)?;
+        check(lim::GRAVITY, "crane.g", c.g)?;
+        check(lim::DAMPING, "crane.damping", c.damping)?;
+        let h = &self.hoist;
+        if h.profile == HoistProfile::Move {
+            check(lim::ROPE, "hoist.to", h.to)?;
+            check(lim::HOIST_SPEED, "hoist.speed", h.speed)?;
+            check(lim::HOIST_ACCEL, "hoist.accel", h.accel)?;
+            check(lim::START, "hoist.start", h.start)?;
+        }
         let t = &self.trolley;
-        in_range("trolley.y0", t.y0, -1e3, 1e3, "trolley position")?;
-        in_range(
-            "trolley.set_point",
-            t.set_point,
-            -1e3,
-            1e3,
-            "trolley set point",
-        )?;
-        in_range("trolley.kp", t.kp, 0.0, 1e12, "must not be negative")?;
-        in_range("trolley.kd", t.kd, 0.0, 1e12, "must not be negative")?;
+        check(lim::POSITION, "trolley.y0", t.y0)?;
+        check(lim::POSITION, "trolley.set_point", t.set_point)?;
+        check(lim::GAIN, "trolley.kp", t.kp)?;
+        check(lim::GAIN, "trolley.kd", t.kd)?;
         let s = &self.sea;
-        positive("sea.hs", s.hs, 30.0)?;
+        check(lim::HS, "sea.hs", s.hs)?;
         if s.t1.is_some() && s.tp.is_some() {
             return Err(err("sea.t1 and sea.tp are both given; give one".into()));
         }
         if let Some(t1) = s.t1 {
-            in_range("sea.t1", t1, 1.0, 40.0, "mean wave period, s")?;
+            check(lim::T1, "sea.t1", t1)?;
         }
         if let Some(tp) = s.tp {
-            in_range("sea.tp", tp, 1.0, 50.0, "modal wave period, s")?;
+            check(lim::TP, "sea.tp", tp)?;
         }
-        in_range("sea.heading", s.heading, -360.0, 720.0, "wave heading, deg")?;
-        if s.components == 0 || s.components > 100_000 {
+        check(lim::HEADING, "sea.heading", s.heading)?;
+        check(lim::COMPONENTS, "sea.components", s.components as f64)?;
+        let m = &self.simulation;
+        check(lim::DURATION, "simulation.duration", m.duration)?;
+        check(lim::STEP, "simulation.step", m.step)?;
+        check(
+            crate::limits::Limit {
+                lo: 1e-14,
+                lo_included: true,
+                hi: 0.1,
+                what: "the relative tolerance",
+            },
+            "simulation.rtol",
+            m.rtol,
+        )?;
+        check(
+            crate::limits::Limit {
+                lo: 1e-16,
+                lo_included: true,
+                hi: 1.0,
+                what: "the absolute tolerance",
+            },
+            "simulation.atol",
+            m.atol,
+        )?;
+        check(lim::MAX_STEP, "simulation.max_step", m.max_step)?;
+        let i = &self.initial;
+        check(lim::SWAY_ANGLE, "initial.theta", i.theta)?;
+        check(lim::SWAY_ANGLE, "initial.delta", i.delta)?;
+        check(lim::ANGULAR_RATE, "initial.theta_rate", i.theta_rate)?;
+        check(lim::ANGULAR_RATE, "initial.delta_rate", i.delta_rate)?;
+        check(lim::SPEED, "initial.y_rate", i.y_rate)?;
+        let dt = self.output.interval;
+        check(lim::OUTPUT_INTERVAL, "output.interval", dt)?;
+        if dt > m.duration {
             return Err(err(format!(
-                "sea.components = {}: must be 1 to 100000",
-                s.components
+                "output.interval = {}: longer than simulation.duration = {}",
+                lim::readable(dt),
+                lim::readable(m.duration)
             )));
         }
-        let m = &self.simulation;
-        positive("simulation.duration", m.duration, 1e7)?;
-        positive("simulation.step", m.step, 10.0)?;
-        in_range("simulation.rtol", m.rtol, 1e-14, 0.1, "relative tolerance")?;
-        in_range("simulation.atol", m.atol, 1e-16, 1.0, "absolute tolerance")?;
-        positive("simulation.max_step", m.max_step, 100.0)?;
-        let i = &self.initial;
-        in_range("initial.theta", i.theta, -89.0, 89.0, "deg")?;
-        in_range("initial.delta", i.delta, -180.0, 180.0, "deg")?;
-        in_range("initial.theta_rate", i.theta_rate, -1e3, 1e3, "deg/s")?;
-        in_range("initial.delta_rate", i.delta_rate, -1e3, 1e3, "deg/s")?;
-        in_range("initial.y_rate", i.y_rate, -100.0, 100.0, "m/s")?;
-        let dt = self.output.interval;
-        positive("output.interval", dt, m.duration)?;
         if crate::sim::ode::output_count(0.0, m.duration, dt).is_err() {
             return Err(err(format!(
-                "output.interval = {dt}: must divide simulation.duration = {}",
-                m.duration
+                "output.interval = {}: must divide simulation.duration = {}",
+                lim::readable(dt),
+                lim::readable(m.duration)
+            )));
+        }
+        let rows = m.duration / dt;
+        if rows > lim::MAX_OUTPUT_ROWS {
+            return Err(err(format!(
+                "simulation.duration / output.interval = {:.3e} output rows (about {:.0} GB of \
+                 CSV), beyond the limit of {:.0e}: raise output.interval",
+                rows,
+                rows * 250.0 / 1e9,
+                lim::MAX_OUTPUT_ROWS
+            )));
+        }
+        let steps = match m.method {
+            MethodName::Rk4 => m.duration / m.step,
+            MethodName::Dopri5 => m.duration / m.max_step,
+        };
+        if steps > crate::sim::ode::MAX_STEPS {
+            return Err(err(format!(
+                "simulation.duration / step = {steps:.3e} steps (about {:.0} minutes of \
+                 computing), beyond the limit of {:.0e}: choose a larger step or a shorter \
+                 duration",
+                steps * 2e-6 / 60.0,
+                crate::sim::ode::MAX_STEPS
             )));
         }
         if m.method == MethodName::Rk4 {
@@ -454,7 +552,7 @@ mod tests {
         let s = Scenario::from_toml("", None).unwrap();
         assert_eq!(s, Scenario::default());
         assert_eq!(s.crane.m_p, 20000.0);
-        assert_eq!(s.trolley.mode, TrolleyMode::Free);
+        assert_eq!(s.trolley.mode, None);
         assert_eq!(s.vessel.rao, RaoSource::Builtin);
         assert!((s.sea.mean_period() - 5.79).abs() < 1e-12);
         assert_eq!(s.sea.heading, 180.0);
@@ -471,7 +569,7 @@ mod tests {
         assert_eq!(s.sea.heading, 90.0);
         assert!((s.sea.mean_period() - 0.772 * 8.0).abs() < 1e-12);
         assert_eq!(s.sea.seed, 7);
-        assert_eq!(s.trolley.mode, TrolleyMode::Pd);
+        assert_eq!(s.trolley.mode, Some(TrolleyMode::Pd));
         assert_eq!(s.trolley.kp, 1000.0);
         assert_eq!(s.simulation.method, MethodName::Dopri5);
         assert_eq!(

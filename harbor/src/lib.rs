@@ -2,6 +2,7 @@
 
 pub mod config;
 pub mod control;
+pub mod limits;
 pub mod plot;
 pub mod sea;
 pub mod ship;

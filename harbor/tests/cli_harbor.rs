@@ -52,8 +52,19 @@ fn simulate_writes_reproducible_outputs() {
         );
     }
     let csv = std::fs::read_to_string(a.join("timeseries.csv")).unwrap();
-    assert!(csv.starts_with("t_s,z_m,phi_rad,psi_rad,y_m,theta_rad,delta_rad,"));
+    assert!(
+        csv.starts_with("t_s,z_m,phi_rad,psi_rad,x_s_m,y_s_m,chi_rad,y_m,theta_rad,delta_rad,"),
+        "{}",
+        csv.lines().next().unwrap_or_default()
+    );
     assert_eq!(csv.lines().count(), 1 + 51);
+    // Times are exact multiples of the output interval, printed to its decimals.
+    let times: Vec<&str> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
+    assert_eq!(&times[..4], ["0.0", "0.1", "0.2", "0.3"]);
     let _ = std::fs::remove_dir_all(&a);
     let _ = std::fs::remove_dir_all(&b);
 }

@@ -123,9 +123,12 @@ struct ClosedLoop<'a> {
     u_max: f64,
 }
 
-impl OdeSystem<6> for ClosedLoop<'_> {
+impl OdeSystem for ClosedLoop<'_> {
     type Error = String;
-    fn derivative(&mut self, t: f64, x: &[f64; 6]) -> Result<[f64; 6], String> {
+    fn dimension(&self) -> usize {
+        6
+    }
+    fn derivative(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), String> {
         let w = (self.ship)(t);
         let p = Prescribed {
             s: &w[0..3],
@@ -137,7 +140,9 @@ impl OdeSystem<6> for ClosedLoop<'_> {
             .evaluate(t, x, Some(&p), &mut u)
             .map_err(|e| e.to_string())?;
         self.u_max = self.u_max.max(u[0].abs());
-        Ok(rhs(&self.p, x, u[0], &w))
+        let x: &[f64; 6] = x.try_into().map_err(|_| "six states".to_string())?;
+        dx.copy_from_slice(&rhs(&self.p, x, u[0], &w));
+        Ok(())
     }
 }
 
@@ -163,17 +168,18 @@ fn run(
     integrate(
         &mut sys,
         0.0,
-        [0.0; 6],
+        &[0.0; 6],
         0.01,
         n,
         Method::Rk4 { step: 0.005 },
-        |t, x| {
+        |_, _, t, x| {
             if t >= t_move {
                 late = late.max(x[1].abs());
                 sum2 += x[1] * x[1];
                 count += 1;
             }
-            last = *x;
+            last.copy_from_slice(x);
+            Ok(())
         },
     )
     .unwrap();

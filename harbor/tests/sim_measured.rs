@@ -1,9 +1,8 @@
 //! The measured-motion pipeline recovers the sway of a known motion from noisy samples.
 
 use harbor::ship::MotionSample;
-use harbor::sim::eom::GeneratedCrane;
+use harbor::sim::input::Tabulated;
 use harbor::sim::measured::{self, Measured};
-use harbor::sim::run::Tabulated;
 use harbor::sim::smoother::SavitzkyGolay;
 
 const Z: [(f64, f64, f64); 2] = [(0.03, 0.4, 0.3), (0.01, 1.0, 2.0)];
@@ -66,10 +65,10 @@ fn sway_is_recovered_from_a_noisy_motion() {
             .map(|&t| channel(&PSI, t)[0] + 3e-5 * noise.next())
             .collect(),
     };
-    let crane = GeneratedCrane::new(&Default::default());
-    let reference = measured::simulate_held(&crane, exact, 0.0).unwrap();
+    let crane = harbor_eom::model("crane_held").unwrap();
+    let reference = measured::simulate_held(&*crane, vec![false; 2], 8.0, exact).unwrap();
     let estimated = measured::estimate(&noisy, &SavitzkyGolay::for_interval(dt)).unwrap();
-    let recovered = measured::simulate_held(&crane, estimated, 0.0).unwrap();
+    let recovered = measured::simulate_held(&*crane, vec![false; 2], 8.0, estimated).unwrap();
     for name in ["theta", "delta"] {
         let a = reference.column(name).unwrap();
         let b = recovered.column(name).unwrap();
@@ -96,7 +95,7 @@ fn sway_is_recovered_from_a_noisy_motion() {
         },
     )
     .unwrap();
-    let rough = measured::simulate_held(&crane, raw, 0.0).unwrap();
+    let rough = measured::simulate_held(&*crane, vec![false; 2], 8.0, raw).unwrap();
     let a = reference.column("delta").unwrap();
     let b = rough.column("delta").unwrap();
     let err_rough = a

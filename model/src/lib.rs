@@ -239,6 +239,7 @@ pub fn crane() -> System {
         inputs: vec![f_y],
         kinetic_energy: kinetic,
         potential_energy: potential,
+        regular: vec![theta.q.cos()],
         notes: crane_notes("heave z (m, up), roll phi (rad, about x), pitch psi (rad, about y)"),
         ..Default::default()
     }
@@ -268,6 +269,7 @@ pub fn crane_held() -> System {
         prescribed: s.ship(),
         kinetic_energy: kinetic,
         potential_energy: potential,
+        regular: vec![theta.q.cos()],
         notes: crane_notes("heave z (m, up), roll phi (rad, about x), pitch psi (rad, about y)"),
         ..Default::default()
     }
@@ -377,6 +379,7 @@ pub fn crane6() -> System {
         kinetic_energy: kinetic,
         potential_energy: potential,
         dissipation: half() * b * (theta.qd.powi(2) + delta.qd.powi(2)),
+        regular: vec![theta.q.cos()],
         notes: Notes {
             excitation: "the ship's motion and the hoisting".into(),
             ..crane_notes(
@@ -405,6 +408,7 @@ pub fn chain(k: usize) -> System {
     let mut potential = s.m_t * s.g * p_t.z;
     let mut coordinates = vec![coord(y, "m", "Trolley position y along the boom")];
     let mut forces = vec![f_y.symbol];
+    let mut regular = Vec::new();
     let mut p = p_t;
     for j in 1..=k {
         let theta = DynamicSymbol::coordinate(&format!("theta_{j}"));
@@ -412,6 +416,7 @@ pub fn chain(k: usize) -> System {
         p += rope(link_length, theta.q, delta.q);
         kinetic += half() * link_mass * speed_squared(&velocity(&p));
         potential += link_mass * s.g * p.z;
+        regular.push(theta.q.cos());
         coordinates.push(coord(theta, "rad", "Longitudinal angle of a link"));
         coordinates.push(coord(delta, "rad", "Lateral angle of a link"));
         forces.push(Expr::ZERO);
@@ -430,6 +435,7 @@ pub fn chain(k: usize) -> System {
         kinetic_energy: kinetic,
         potential_energy: potential,
         forces,
+        regular,
         notes: Notes {
             singular: "a link level with its suspension point (theta_j = +-90 deg)".into(),
             ..crane_notes("heave z (m, up), roll phi (rad, about x), pitch psi (rad, about y)")

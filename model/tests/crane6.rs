@@ -6,7 +6,9 @@ use derive::{DynamicSymbol, Expr, simplify, subs};
 #[test]
 fn without_surge_sway_yaw_hoisting_and_damping_it_is_the_papers_crane() {
     let crane = model::crane().equations_of_motion().expect("crane derives");
-    let six = model::crane6().equations_of_motion().expect("crane6 derives");
+    let six = model::crane6()
+        .equations_of_motion()
+        .expect("crane6 derives");
     let l = DynamicSymbol::prescribed("l");
     let mut map: Vec<(Expr, Expr)> = vec![
         (l.q, Expr::parameter("l")),
@@ -21,7 +23,11 @@ fn without_surge_sway_yaw_hoisting_and_damping_it_is_the_papers_crane() {
     let reduce = |e: Expr| simplify(subs(e, &map));
     for i in 0..3 {
         for j in 0..3 {
-            assert_eq!(reduce(six.mass_matrix[i][j]), crane.mass_matrix[i][j], "M{i}{j}");
+            assert_eq!(
+                reduce(six.mass_matrix[i][j]),
+                crane.mass_matrix[i][j],
+                "M{i}{j}"
+            );
         }
         assert_eq!(reduce(six.bias[i]), crane.bias[i], "c{i}");
         assert_eq!(reduce(six.forcing[i]), crane.forcing[i], "f{i}");
@@ -33,7 +39,9 @@ fn without_surge_sway_yaw_hoisting_and_damping_it_is_the_papers_crane() {
 
 #[test]
 fn the_damping_is_minus_b_times_the_sway_rates() {
-    let six = model::crane6().equations_of_motion().expect("crane6 derives");
+    let six = model::crane6()
+        .equations_of_motion()
+        .expect("crane6 derives");
     let b = Expr::parameter("b");
     let theta = DynamicSymbol::coordinate("theta");
     let delta = DynamicSymbol::coordinate("delta");
@@ -48,7 +56,9 @@ fn hoisting_enters_through_the_rope_rate() {
     // With a rope of varying length, theta's row gains 2 m_p l l' theta' (the Coriolis term
     // of a pendulum of varying length) and the ship-still gravity term stays m_p g l sin(theta)
     // cos(delta).
-    let six = model::crane6().equations_of_motion().expect("crane6 derives");
+    let six = model::crane6()
+        .equations_of_motion()
+        .expect("crane6 derives");
     let l = DynamicSymbol::prescribed("l");
     let theta = DynamicSymbol::coordinate("theta");
     let m_p = Expr::parameter("m_p");

@@ -1,6 +1,6 @@
 //! Options shared by the simulation subcommands: a scenario file and overrides of it.
 
-use harbor::config::{RaoSource, Scenario};
+use harbor::config::{MethodName, RaoSource, Scenario, TrolleyMode};
 use std::path::PathBuf;
 
 /// Scenario file and the overrides every simulation subcommand accepts.
@@ -28,9 +28,50 @@ pub struct ScenarioArgs {
     /// Number of wave components.
     #[arg(long, value_name = "N")]
     pub components: Option<usize>,
-    /// Simulated time (s).
+    /// Simulated time (s) [default: 600].
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub duration: Option<f64>,
+    /// The model of the generated crate: crane (the paper's, 3 ship motions), crane_held
+    /// (trolley braked), crane6 (6 ship motions, hoisting, damping) [default: crane].
+    #[arg(long, value_name = "NAME")]
+    pub model: Option<String>,
+    /// Trolley: free (f_y = 0), held (braked), pd (a PD law on y) [default: free, or held
+    /// for crane_held].
+    #[arg(long, value_name = "MODE")]
+    pub trolley: Option<TrolleyMode>,
+    /// Integrator: rk4 (fixed step) or dopri5 (adaptive) [default: rk4].
+    #[arg(long, value_name = "METHOD")]
+    pub method: Option<MethodName>,
+    /// RK4 step (s) [default: 0.01].
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub step: Option<f64>,
+    /// Sway damping ratio zeta, b = 2 zeta m_p l^2 sqrt(g / l) (crane6) [default: 0].
+    #[arg(long, value_name = "ZETA", allow_negative_numbers = true)]
+    pub damping: Option<f64>,
+}
+
+/// Scenario keys and the flags that set them, for errors found after the flags.
+const FLAGS: [(&str, &str); 9] = [
+    ("sea.hs", "--hs"),
+    ("sea.t1", "--t1"),
+    ("sea.tp", "--tp"),
+    ("sea.components", "--components"),
+    ("simulation.duration", "--duration"),
+    ("simulation.step", "--step"),
+    ("crane.model", "--model"),
+    ("crane.damping", "--damping"),
+    ("sea.heading", "--heading"),
+];
+
+/// `key` in `message` followed by the flag that sets it.
+pub fn name_flags(message: &str) -> String {
+    let mut m = message.to_string();
+    for (key, flag) in FLAGS {
+        if m.contains(key) && !m.contains(flag) {
+            m = m.replacen(key, &format!("{key} ({flag})"), 1);
+        }
+    }
+    m
 }
 
 impl ScenarioArgs {
@@ -63,15 +104,22 @@ impl ScenarioArgs {
         if let Some(d) = self.duration {
             sc.simulation.duration = d;
         }
-        sc.validate().map_err(|e| {
-            format!(
-                "{} (after the command-line options)",
-                e.message
-                    .replace("sea.hs", "sea.hs / --hs")
-                    .replace("simulation.duration", "simulation.duration / --duration")
-                    .replace("sea.components", "sea.components / --components")
-            )
-        })?;
+        if let Some(m) = &self.model {
+            sc.crane.model = m.clone();
+        }
+        if let Some(t) = self.trolley {
+            sc.trolley.mode = Some(t);
+        }
+        if let Some(m) = self.method {
+            sc.simulation.method = m;
+        }
+        if let Some(h) = self.step {
+            sc.simulation.step = h;
+        }
+        if let Some(z) = self.damping {
+            sc.crane.damping = z;
+        }
+        sc.validate().map_err(|e| name_flags(&e.to_string()))?;
         Ok(sc)
     }
 }

@@ -1,7 +1,6 @@
 //! `harbor measured`: the held-trolley sway on a measured ship motion (Section 4).
 
 use harbor::config::Scenario;
-use harbor::sim::eom::GeneratedCrane;
 use harbor::sim::smoother::SavitzkyGolay;
 use harbor::sim::{measured, output, scenario};
 use std::path::PathBuf;
@@ -39,13 +38,17 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
         sg.half_window = h;
     }
     let motion = measured::estimate(&m, &sg)?;
-    let crane = GeneratedCrane::new(&sc.crane);
-    let record = measured::simulate_held(&crane, motion, sc.trolley.y0)?;
+    // The held trolley: the scenario's model with its trolley held (the default, crane, held
+    // at y0 is the paper's Section 4).
+    let mut held_sc = sc.clone();
+    held_sc.trolley.mode = Some(harbor::config::TrolleyMode::Held);
+    let setup = scenario::setup(&held_sc)?;
+    let record = measured::simulate_held(&*setup.model, setup.held.clone(), sc.crane.l, motion)?;
     let stats = scenario::summarize(&record);
     print!("{}", output::summary_table(&stats));
     if let Some(dir) = &args.out {
         output::ensure_dir(dir)?;
-        output::write_text(&dir.join("sway.csv"), &output::csv(&record))?;
+        output::write_text(&dir.join("sway.csv"), &output::csv_of_rows(&record))?;
         output::sway_figure(
             &dir.join("measured_sway"),
             &format!(

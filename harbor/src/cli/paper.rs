@@ -137,6 +137,7 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     let base = args.scenario.scenario()?;
     let vessel = scenario::load_vessel(&base.vessel.rao)?;
     let seeds: Vec<u64> = (1..=args.seeds).collect();
+    let trolley = harbor::sim::scenario::setup(&base)?.trolley;
     let cases = paper::run_cases(&base, &vessel, &seeds)?;
     let obs = paper::observations(&cases, &seeds);
     output::ensure_dir(&args.out)?;
@@ -155,10 +156,8 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
             record,
         )?;
         figures.push((caption, file_name(&png)));
-        let caption = format!(
-            "Fig. {fig_sway}: trolley ({} trolley) and sway of the payload, {what}",
-            base.trolley.mode
-        );
+        let caption =
+            format!("Fig. {fig_sway}: trolley ({trolley} trolley) and sway of the payload, {what}");
         let png = output::sway_figure(
             &args.out.join(format!("fig{fig_sway}_sway_{sea}")),
             &caption,
@@ -192,7 +191,8 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
         "t1_s": output::round6(base.sea.mean_period()),
         "components": base.sea.components,
         "duration_s": base.simulation.duration,
-        "trolley": base.trolley.mode.to_string(),
+        "model": base.crane.model,
+        "trolley": trolley.to_string(),
         "seeds": seeds,
         "cases": cases.iter().map(|c| serde_json::json!({
             "sea": c.sea, "heading_deg": c.heading, "seed": c.seed,

@@ -3,7 +3,7 @@
 
 use super::common::ScenarioArgs;
 use harbor::plot::{self, Curve, Polar};
-use harbor::sim::eom::GeneratedCrane;
+use harbor::sim::run::Options;
 use harbor::sim::{output, scenario};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -43,7 +43,7 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     }
     let base = args.scenario.scenario()?;
     let vessel = scenario::load_vessel(&base.vessel.rao)?;
-    let crane = GeneratedCrane::new(&base.crane);
+    let setup = scenario::setup(&base)?;
     let headings: Vec<f64> = (0..n_head.round() as usize)
         .map(|k| k as f64 * args.step_deg)
         .collect();
@@ -62,11 +62,11 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
             sc.sea.heading = headings[i];
             sc.sea.seed = seed;
             let motion = scenario::ship_motion(&sc, &vessel)?;
-            let rec = scenario::run_on(&sc, &crane, &motion)
+            let rec = scenario::run_on(&sc, &motion, Options::default())
                 .map_err(|e| format!("heading {} deg, seed {seed}: {e}", headings[i]))?;
             let st = scenario::summarize(&rec);
             bar.inc(1);
-            Ok(QUANTITIES.map(|q| scenario::stat(&st, q).rms))
+            Ok(QUANTITIES.map(|q| scenario::stat(&st, q).map_or(0.0, |s| s.rms)))
         })
         .collect();
     bar.finish_and_clear();
@@ -146,7 +146,8 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     let json = serde_json::json!({
         "seeds": args.seeds,
         "duration_s": base.simulation.duration,
-        "trolley": base.trolley.mode.to_string(),
+        "model": base.crane.model,
+        "trolley": setup.trolley.to_string(),
         "recommended_heading_deg": headings[best],
         "criterion": "smallest mean RMS of sqrt(theta^2 + delta^2) over the seeds",
         "headings": headings.iter().zip(&mean).map(|(h, m)| serde_json::json!({

@@ -1,10 +1,15 @@
 //! The paper's Section 4 check: a measured ship motion (t, z, phi, psi), its derivatives
 //! estimated by the Savitzky-Golay smoother, and the sway of the held-trolley model on it.
 
+use super::hoist::Hoist;
+use super::input::Tabulated;
 use super::ode::Method;
-use super::run::{CraneEquations, CraneSystem, Record, RunError, Tabulated, TrolleyLaw};
+use super::plant::Plant;
+use super::run::{Options, Record, RunError};
 use super::smoother::SavitzkyGolay;
+use crate::control::Off;
 use crate::ship::MotionSample;
+use harbor_eom::Model;
 use std::path::Path;
 
 /// A measured motion: uniform times and heave (m), roll (rad), pitch (rad).
@@ -131,29 +136,37 @@ pub fn estimate(m: &Measured, smoother: &SavitzkyGolay) -> Result<Tabulated, Str
     })
 }
 
-/// Simulates the held trolley at `y` on the motion from rest: RK4 with the record's sample
-/// interval as step (the half steps are linear interpolations), one row per sample.
-pub fn simulate_held<E: CraneEquations>(
-    equations: &E,
+/// Simulates `model` (the held trolley, its parameters as given) on the motion from rest:
+/// RK4 with the record's sample interval as step (the half steps are linear
+/// interpolations), one row per sample; `held` marks the coordinates kept still.
+pub fn simulate_held(
+    model: &dyn Model,
+    held: Vec<bool>,
+    rope: f64,
     motion: Tabulated,
-    y: f64,
 ) -> Result<Record, RunError> {
     let dt = motion.dt;
     let n = motion.samples.len() - 1;
     let t0 = motion.t0;
+    let nq = model.coordinates().len();
     // Times of the run start at 0: shift the table.
     let shifted = Tabulated { t0: 0.0, ..motion };
-    let mut sys = CraneSystem {
-        equations,
-        motion: shifted,
-        law: TrolleyLaw::Held,
+    let off = Off {
+        inputs: model.inputs().len(),
+        states: 2 * nq,
     };
+    let mut plant = Plant::new(model, held, shifted, Hoist::Constant(rope), Box::new(off))
+        .map_err(|e| RunError::setup(e.0))?;
     let mut rec = super::run::simulate(
-        &mut sys,
-        [y, 0.0, 0.0, 0.0, 0.0, 0.0],
+        &mut plant,
+        &vec![0.0; 2 * nq],
         dt,
         n,
         Method::Rk4 { step: dt },
+        Options {
+            keep_rows: n + 1,
+            ..Options::default()
+        },
     )?;
     for r in &mut rec.rows {
         r[0] += t0;

@@ -1,4 +1,4 @@
-//! Integrators for `y' = f(t, y)` on a fixed-size state `[f64; N]`.
+//! Integrators for `y' = f(t, y)` on a state of any dimension.
 //!
 //! Two methods, chosen by the caller through [`Method`]:
 //! - [`Method::Rk4`]: the classical fourth-order Runge-Kutta method with a fixed step;
@@ -10,17 +10,30 @@
 //!
 //! Both report the state at the output times `t0 + k * dt_out`, `k = 0..=n`, exactly: the
 //! adaptive method shortens the step that would jump over an output time. A model error, a
-//! state that stops being finite, or a step size that collapses ends the run with an
-//! [`IntegrationError`] that carries the time at which it happened.
+//! state that stops being finite, a step that the system refuses ([`OdeSystem::accept`]: a
+//! singularity crossed between two steps), a step size that collapses or a step count beyond
+//! [`MAX_STEPS`] ends the run with an [`IntegrationError`] that carries the time at which it
+//! happened. The working vectors are allocated once per run.
 
 use std::fmt;
 
+/// Steps beyond which a run is refused (before it starts, for fixed steps) or stopped (for
+/// the adaptive method): 1e8 steps are minutes of computing for the crane.
+pub const MAX_STEPS: f64 = 1e8;
+
 /// A system of first-order equations `y' = f(t, y)`.
-pub trait OdeSystem<const N: usize> {
+pub trait OdeSystem {
     /// The error the right-hand side can report (a singular mass matrix, for one).
     type Error: fmt::Display;
-    /// `f(t, y)`.
-    fn derivative(&mut self, t: f64, y: &[f64; N]) -> Result<[f64; N], Self::Error>;
+    /// The dimension of y.
+    fn dimension(&self) -> usize;
+    /// `f(t, y)` into `dy`.
+    fn derivative(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), Self::Error>;
+    /// Called with every accepted step's end `(t, y)`, the initial state included: an error
+    /// stops the run there (a regularity condition that changed sign, say).
+    fn accept(&mut self, _t: f64, _y: &[f64]) -> Result<(), Self::Error> {
+        Ok(())
+    }
     /// The name of state component `i`, for error messages.
     fn component_name(&self, i: usize) -> String {
         format!("y[{i}]")
@@ -43,31 +56,54 @@ pub enum Method {
     },
 }
 
+impl Method {
+    /// The name used in scenarios and reports.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Method::Rk4 { .. } => "rk4",
+            Method::DormandPrince { .. } => "dopri5",
+        }
+    }
+}
+
 /// Why a run ended early, and when.
 #[derive(Clone, Debug, PartialEq)]
 pub enum IntegrationError<E> {
-    /// The right-hand side reported an error at time `t`.
-    Model { t: f64, source: E },
+    /// The right-hand side, or the check of an accepted step, reported an error at time `t`
+    /// with the state `y`.
+    Model { t: f64, y: Vec<f64>, source: E },
     /// State component `name` became `value` (NaN, infinite) at time `t`.
     Diverged { t: f64, name: String, value: f64 },
     /// The adaptive step fell to `h` at time `t`: the solution is too stiff or singular.
-    StepSizeUnderflow { t: f64, h: f64 },
+    StepSizeUnderflow { t: f64, h: f64, y: Vec<f64> },
+    /// The run would take (or took) more than [`MAX_STEPS`] steps.
+    TooManySteps { t: f64, steps: f64 },
     /// The settings cannot be used (a step that is not positive, say).
     BadSettings(String),
+    /// The observer of the output failed (a full disk, a closed pipe).
+    Output(String),
 }
 
 impl<E: fmt::Display> fmt::Display for IntegrationError<E> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::Model { t, source } => write!(f, "at t = {t:.6} s: {source}"),
+            Self::Model { t, source, .. } => write!(f, "at t = {t:.6} s: {source}"),
             Self::Diverged { t, name, value } => {
-                write!(f, "at t = {t:.6} s: the state diverged ({name} = {value})")
+                write!(
+                    f,
+                    "at t = {t:.6} s: the state diverged ({name} = {value:e})"
+                )
             }
-            Self::StepSizeUnderflow { t, h } => write!(
+            Self::StepSizeUnderflow { t, h, .. } => write!(
                 f,
                 "at t = {t:.6} s: the adaptive step fell to {h:e} s (stiff or singular state)"
             ),
+            Self::TooManySteps { t, steps } => write!(
+                f,
+                "at t = {t:.6} s: {steps:.3e} steps, beyond the limit of {MAX_STEPS:.0e}"
+            ),
             Self::BadSettings(msg) => write!(f, "integrator settings: {msg}"),
+            Self::Output(msg) => write!(f, "output: {msg}"),
         }
     }
 }
@@ -89,11 +125,11 @@ pub struct Stats {
 /// does not divide the span (to 1e-9 relative).
 pub fn output_count(t0: f64, t_end: f64, dt_out: f64) -> Result<usize, String> {
     if !(dt_out.is_finite() && dt_out > 0.0) {
-        return Err(format!("output interval must be positive, got {dt_out}"));
+        return Err(format!("output interval must be positive, got {dt_out:e}"));
     }
     let span = t_end - t0;
     if !(span.is_finite() && span >= 0.0) {
-        return Err(format!("end time {t_end} is before start time {t0}"));
+        return Err(format!("end time {t_end:e} is before start time {t0:e}"));
     }
     let n = (span / dt_out).round();
     if (n * dt_out - span).abs() > 1e-9 * span.max(dt_out) {
@@ -104,21 +140,36 @@ pub fn output_count(t0: f64, t_end: f64, dt_out: f64) -> Result<usize, String> {
     Ok(n as usize)
 }
 
-fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
-    let mut out = *y;
-    for (c, k) in terms {
-        for i in 0..N {
-            out[i] += h * c * k[i];
-        }
-    }
-    out
+/// The working vectors of one run.
+struct Work {
+    k: [Vec<f64>; 7],
+    tmp: Vec<f64>,
 }
 
-fn check_finite<const N: usize, E, S: OdeSystem<N, Error = E>>(
+impl Work {
+    fn new(n: usize) -> Work {
+        Work {
+            k: std::array::from_fn(|_| vec![0.0; n]),
+            tmp: vec![0.0; n],
+        }
+    }
+}
+
+/// `out = y + h sum c_j k_j`.
+fn axpy(out: &mut [f64], y: &[f64], h: f64, terms: &[(f64, &[f64])]) {
+    out.copy_from_slice(y);
+    for (c, k) in terms {
+        for (o, ki) in out.iter_mut().zip(k.iter()) {
+            *o += h * c * ki;
+        }
+    }
+}
+
+fn check_finite<S: OdeSystem>(
     sys: &S,
     t: f64,
-    y: &[f64; N],
-) -> Result<(), IntegrationError<E>> {
+    y: &[f64],
+) -> Result<(), IntegrationError<S::Error>> {
     match y.iter().position(|v| !v.is_finite()) {
         None => Ok(()),
         Some(i) => Err(IntegrationError::Diverged {
@@ -129,75 +180,99 @@ fn check_finite<const N: usize, E, S: OdeSystem<N, Error = E>>(
     }
 }
 
-fn eval<const N: usize, S: OdeSystem<N>>(
+fn eval<S: OdeSystem>(
     sys: &mut S,
     t: f64,
-    y: &[f64; N],
+    y: &[f64],
+    dy: &mut [f64],
     stats: &mut Stats,
-) -> Result<[f64; N], IntegrationError<S::Error>> {
+) -> Result<(), IntegrationError<S::Error>> {
     stats.evaluations += 1;
-    let k = sys
-        .derivative(t, y)
-        .map_err(|source| IntegrationError::Model { t, source })?;
-    if let Some(i) = k.iter().position(|v| !v.is_finite()) {
+    sys.derivative(t, y, dy)
+        .map_err(|source| IntegrationError::Model {
+            t,
+            y: y.to_vec(),
+            source,
+        })?;
+    if let Some(i) = dy.iter().position(|v| !v.is_finite()) {
         return Err(IntegrationError::Diverged {
             t,
             name: format!("d/dt {}", sys.component_name(i)),
-            value: k[i],
+            value: dy[i],
         });
     }
-    Ok(k)
+    Ok(())
 }
 
-/// One classical Runge-Kutta step of size `h` from `(t, y)`.
-pub fn rk4_step<const N: usize, S: OdeSystem<N>>(
+fn accept<S: OdeSystem>(sys: &mut S, t: f64, y: &[f64]) -> Result<(), IntegrationError<S::Error>> {
+    check_finite(sys, t, y)?;
+    sys.accept(t, y).map_err(|source| IntegrationError::Model {
+        t,
+        y: y.to_vec(),
+        source,
+    })
+}
+
+/// One classical Runge-Kutta step of size `h` from `(t, y)`, in place.
+fn rk4_step<S: OdeSystem>(
     sys: &mut S,
     t: f64,
-    y: &[f64; N],
+    y: &mut [f64],
     h: f64,
+    w: &mut Work,
     stats: &mut Stats,
-) -> Result<[f64; N], IntegrationError<S::Error>> {
-    let k1 = eval(sys, t, y, stats)?;
-    let k2 = eval(sys, t + 0.5 * h, &axpy(y, h, &[(0.5, &k1)]), stats)?;
-    let k3 = eval(sys, t + 0.5 * h, &axpy(y, h, &[(0.5, &k2)]), stats)?;
-    let k4 = eval(sys, t + h, &axpy(y, h, &[(1.0, &k3)]), stats)?;
+) -> Result<(), IntegrationError<S::Error>> {
+    let [k1, k2, k3, k4, ..] = &mut w.k;
+    eval(sys, t, y, k1, stats)?;
+    axpy(&mut w.tmp, y, h, &[(0.5, k1)]);
+    eval(sys, t + 0.5 * h, &w.tmp, k2, stats)?;
+    axpy(&mut w.tmp, y, h, &[(0.5, k2)]);
+    eval(sys, t + 0.5 * h, &w.tmp, k3, stats)?;
+    axpy(&mut w.tmp, y, h, &[(1.0, k3)]);
+    eval(sys, t + h, &w.tmp, k4, stats)?;
     stats.steps += 1;
-    Ok(axpy(
-        y,
-        h,
-        &[
-            (1.0 / 6.0, &k1),
-            (1.0 / 3.0, &k2),
-            (1.0 / 3.0, &k3),
-            (1.0 / 6.0, &k4),
-        ],
-    ))
+    for i in 0..y.len() {
+        y[i] += h * (k1[i] / 6.0 + k2[i] / 3.0 + k3[i] / 3.0 + k4[i] / 6.0);
+    }
+    Ok(())
 }
 
-/// Integrates from `(t0, y0)` to `t0 + n_out * dt_out` and calls `observe(t, y)` at every
-/// output time, the initial one included. For [`Method::Rk4`] the step must divide `dt_out`.
-pub fn integrate<const N: usize, S: OdeSystem<N>>(
+/// Integrates from `(t0, y0)` to `t0 + n_out * dt_out` and calls `observe(sys, k, t, y)` at
+/// every output time `t = t0 + k dt_out`, the initial one included; an error of `observe` (a
+/// full disk, say) ends the run. For [`Method::Rk4`] the step must divide `dt_out`, and a run of
+/// more than [`MAX_STEPS`] steps is refused before it starts.
+pub fn integrate<S: OdeSystem, O: FnMut(&mut S, usize, f64, &[f64]) -> Result<(), String>>(
     sys: &mut S,
     t0: f64,
-    y0: [f64; N],
+    y0: &[f64],
     dt_out: f64,
     n_out: usize,
     method: Method,
-    mut observe: impl FnMut(f64, &[f64; N]),
+    mut observe: O,
 ) -> Result<Stats, IntegrationError<S::Error>> {
     let mut stats = Stats::default();
-    check_finite(sys, t0, &y0)?;
-    if !(dt_out.is_finite() && dt_out > 0.0) {
+    if y0.len() != sys.dimension() {
         return Err(IntegrationError::BadSettings(format!(
-            "output interval must be positive, got {dt_out}"
+            "the initial state has {} components, the system {}",
+            y0.len(),
+            sys.dimension()
         )));
     }
-    observe(t0, &y0);
+    if !(dt_out.is_finite() && dt_out > 0.0) {
+        return Err(IntegrationError::BadSettings(format!(
+            "output interval must be positive, got {dt_out:e}"
+        )));
+    }
+    accept(sys, t0, y0)?;
+    let observed = |r: Result<(), String>| r.map_err(IntegrationError::Output);
+    observed(observe(sys, 0, t0, y0))?;
+    let mut w = Work::new(y0.len());
+    let mut y = y0.to_vec();
     match method {
         Method::Rk4 { step } => {
             if !(step.is_finite() && step > 0.0) {
                 return Err(IntegrationError::BadSettings(format!(
-                    "RK4 step must be positive, got {step}"
+                    "RK4 step must be positive, got {step:e}"
                 )));
             }
             let per_out = (dt_out / step).round();
@@ -206,18 +281,24 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
                     "the output interval {dt_out} s is not a whole number of RK4 steps of {step} s"
                 )));
             }
+            let total = per_out * n_out as f64;
+            if total > MAX_STEPS {
+                return Err(IntegrationError::TooManySteps {
+                    t: t0,
+                    steps: total,
+                });
+            }
             let per_out = per_out as usize;
-            let mut y = y0;
             let mut k_total = 0usize;
             for k in 1..=n_out {
                 for _ in 0..per_out {
                     // t from the step count, not by summing h: no drift over long runs.
                     let t = t0 + k_total as f64 * step;
-                    y = rk4_step(sys, t, &y, step, &mut stats)?;
+                    rk4_step(sys, t, &mut y, step, &mut w, &mut stats)?;
                     k_total += 1;
-                    check_finite(sys, t0 + k_total as f64 * step, &y)?;
+                    accept(sys, t0 + k_total as f64 * step, &y)?;
                 }
-                observe(t0 + k as f64 * dt_out, &y);
+                observed(observe(sys, k, t0 + k as f64 * dt_out, &y))?;
             }
         }
         Method::DormandPrince {
@@ -227,24 +308,23 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
         } => {
             if !(rtol > 0.0 && atol > 0.0 && rtol.is_finite() && atol.is_finite()) {
                 return Err(IntegrationError::BadSettings(format!(
-                    "tolerances must be positive, got rtol = {rtol}, atol = {atol}"
+                    "tolerances must be positive, got rtol = {rtol:e}, atol = {atol:e}"
                 )));
             }
             if !(max_step.is_finite() && max_step > 0.0) {
                 return Err(IntegrationError::BadSettings(format!(
-                    "max_step must be positive, got {max_step}"
+                    "max_step must be positive, got {max_step:e}"
                 )));
             }
             dopri5(
                 sys,
                 t0,
-                y0,
+                &mut y,
                 dt_out,
                 n_out,
-                rtol,
-                atol,
-                max_step,
+                (rtol, atol, max_step),
                 &mut observe,
+                &mut w,
                 &mut stats,
             )?;
         }
@@ -286,26 +366,34 @@ const E6: f64 = 22.0 / 525.0;
 const E7: f64 = -1.0 / 40.0;
 
 #[allow(clippy::too_many_arguments)]
-fn dopri5<const N: usize, S: OdeSystem<N>>(
+fn dopri5<S: OdeSystem, O: FnMut(&mut S, usize, f64, &[f64]) -> Result<(), String>>(
     sys: &mut S,
     t0: f64,
-    y0: [f64; N],
+    y: &mut Vec<f64>,
     dt_out: f64,
     n_out: usize,
-    rtol: f64,
-    atol: f64,
-    max_step: f64,
-    observe: &mut impl FnMut(f64, &[f64; N]),
+    (rtol, atol, max_step): (f64, f64, f64),
+    observe: &mut O,
+    w: &mut Work,
     stats: &mut Stats,
 ) -> Result<(), IntegrationError<S::Error>> {
+    let n = y.len();
     let mut t = t0;
-    let mut y = y0;
-    let mut k1 = eval(sys, t, &y, stats)?;
+    let mut y_new = vec![0.0; n];
+    let [k1, k2, k3, k4, k5, k6, k7] = &mut w.k;
+    let tmp = &mut w.tmp;
+    eval(sys, t, y, k1, stats)?;
     // Initial step: a small fraction of the output interval, refined by the controller.
     let mut h = (0.01 * dt_out).min(max_step);
     for k in 1..=n_out {
         let t_target = t0 + k as f64 * dt_out;
         while t < t_target {
+            if (stats.steps + stats.rejected) as f64 > MAX_STEPS {
+                return Err(IntegrationError::TooManySteps {
+                    t,
+                    steps: (stats.steps + stats.rejected) as f64,
+                });
+            }
             let remaining = t_target - t;
             // Land exactly on the output time when the step would reach or pass it.
             let (h_try, lands) = if h >= remaining * (1.0 - 1e-12) {
@@ -315,52 +403,43 @@ fn dopri5<const N: usize, S: OdeSystem<N>>(
             };
             let h_min = 1e-12 * t.abs().max(1.0);
             if h_try < h_min && !lands {
-                return Err(IntegrationError::StepSizeUnderflow { t, h: h_try });
+                return Err(IntegrationError::StepSizeUnderflow {
+                    t,
+                    h: h_try,
+                    y: y.clone(),
+                });
             }
-            let k2 = eval(sys, t + C2 * h_try, &axpy(&y, h_try, &[(A21, &k1)]), stats)?;
-            let k3 = eval(
-                sys,
-                t + C3 * h_try,
-                &axpy(&y, h_try, &[(A31, &k1), (A32, &k2)]),
-                stats,
-            )?;
-            let k4 = eval(
-                sys,
-                t + C4 * h_try,
-                &axpy(&y, h_try, &[(A41, &k1), (A42, &k2), (A43, &k3)]),
-                stats,
-            )?;
-            let k5 = eval(
-                sys,
-                t + C5 * h_try,
-                &axpy(&y, h_try, &[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
-                stats,
-            )?;
-            let k6 = eval(
-                sys,
-                t + h_try,
-                &axpy(
-                    &y,
-                    h_try,
-                    &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)],
-                ),
-                stats,
-            )?;
-            let y_new = axpy(
-                &y,
+            axpy(tmp, y, h_try, &[(A21, k1)]);
+            eval(sys, t + C2 * h_try, tmp, k2, stats)?;
+            axpy(tmp, y, h_try, &[(A31, k1), (A32, k2)]);
+            eval(sys, t + C3 * h_try, tmp, k3, stats)?;
+            axpy(tmp, y, h_try, &[(A41, k1), (A42, k2), (A43, k3)]);
+            eval(sys, t + C4 * h_try, tmp, k4, stats)?;
+            axpy(tmp, y, h_try, &[(A51, k1), (A52, k2), (A53, k3), (A54, k4)]);
+            eval(sys, t + C5 * h_try, tmp, k5, stats)?;
+            axpy(
+                tmp,
+                y,
                 h_try,
-                &[(B1, &k1), (B3, &k3), (B4, &k4), (B5, &k5), (B6, &k6)],
+                &[(A61, k1), (A62, k2), (A63, k3), (A64, k4), (A65, k5)],
+            );
+            eval(sys, t + h_try, tmp, k6, stats)?;
+            axpy(
+                &mut y_new,
+                y,
+                h_try,
+                &[(B1, k1), (B3, k3), (B4, k4), (B5, k5), (B6, k6)],
             );
             let t_new = if lands { t_target } else { t + h_try };
-            let k7 = eval(sys, t_new, &y_new, stats)?;
+            eval(sys, t_new, &y_new, k7, stats)?;
             let mut sum = 0.0;
-            for i in 0..N {
+            for i in 0..n {
                 let e = h_try
                     * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
                 let scale = atol + rtol * y[i].abs().max(y_new[i].abs());
                 sum += (e / scale).powi(2);
             }
-            let err = (sum / N as f64).sqrt();
+            let err = (sum / n as f64).sqrt();
             if !err.is_finite() {
                 return Err(IntegrationError::Diverged {
                     t,
@@ -376,9 +455,9 @@ fn dopri5<const N: usize, S: OdeSystem<N>>(
             if err <= 1.0 {
                 stats.steps += 1;
                 t = t_new;
-                y = y_new;
-                k1 = k7;
-                check_finite(sys, t, &y)?;
+                std::mem::swap(y, &mut y_new);
+                std::mem::swap(k1, k7);
+                accept(sys, t, y)?;
                 // A step shortened to land on an output time does not shrink the next one.
                 let h_next = h_try * factor;
                 h = if lands { h.max(h_next) } else { h_next }.min(max_step);
@@ -386,11 +465,11 @@ fn dopri5<const N: usize, S: OdeSystem<N>>(
                 stats.rejected += 1;
                 h = (h_try * factor.min(1.0)).min(max_step);
                 if h < h_min {
-                    return Err(IntegrationError::StepSizeUnderflow { t, h });
+                    return Err(IntegrationError::StepSizeUnderflow { t, h, y: y.clone() });
                 }
             }
         }
-        observe(t_target, &y);
+        observe(sys, k, t_target, y).map_err(IntegrationError::Output)?;
     }
     Ok(())
 }
@@ -403,19 +482,28 @@ mod tests {
     struct Oscillator {
         w: f64,
     }
-    impl OdeSystem<2> for Oscillator {
+    impl OdeSystem for Oscillator {
         type Error = String;
-        fn derivative(&mut self, _t: f64, y: &[f64; 2]) -> Result<[f64; 2], String> {
-            Ok([y[1], -self.w * self.w * y[0]])
+        fn dimension(&self) -> usize {
+            2
+        }
+        fn derivative(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), String> {
+            dy[0] = y[1];
+            dy[1] = -self.w * self.w * y[0];
+            Ok(())
         }
     }
 
     /// y' = y^2, y(0) = 1: blows up at t = 1.
     struct BlowUp;
-    impl OdeSystem<1> for BlowUp {
+    impl OdeSystem for BlowUp {
         type Error = String;
-        fn derivative(&mut self, _t: f64, y: &[f64; 1]) -> Result<[f64; 1], String> {
-            Ok([y[0] * y[0]])
+        fn dimension(&self) -> usize {
+            1
+        }
+        fn derivative(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), String> {
+            dy[0] = y[0] * y[0];
+            Ok(())
         }
     }
 
@@ -425,11 +513,14 @@ mod tests {
         integrate(
             &mut sys,
             0.0,
-            [1.0, 0.0],
+            &[1.0, 0.0],
             1.0,
             2,
             Method::Rk4 { step },
-            |_, y| last = *y,
+            |_, _, _, y| {
+                last = [y[0], y[1]];
+                Ok(())
+            },
         )
         .unwrap();
         (last[0] - (2.0f64 * 2.0).cos()).abs()
@@ -450,22 +541,25 @@ mod tests {
         integrate(
             &mut sys,
             0.0,
-            [1.0, 0.0],
+            &[1.0, 0.0],
             0.1,
             3,
             Method::Rk4 { step: 0.01 },
-            |t, _| times.push(t),
+            |_, _, t, _| {
+                times.push(t);
+                Ok(())
+            },
         )
         .unwrap();
         assert_eq!(times, vec![0.0, 0.1, 0.2, 0.30000000000000004]);
         let r = integrate(
             &mut sys,
             0.0,
-            [1.0, 0.0],
+            &[1.0, 0.0],
             0.1,
             3,
             Method::Rk4 { step: 0.03 },
-            |_, _| {},
+            |_, _, _, _| Ok(()),
         );
         assert!(matches!(r, Err(IntegrationError::BadSettings(_))));
     }
@@ -478,7 +572,7 @@ mod tests {
             let stats = integrate(
                 &mut sys,
                 0.0,
-                [1.0, 0.0],
+                &[1.0, 0.0],
                 0.5,
                 20,
                 Method::DormandPrince {
@@ -486,7 +580,10 @@ mod tests {
                     atol: rtol * 1e-3,
                     max_step: 1.0,
                 },
-                |t, y| worst = worst.max((y[0] - (2.0 * t).cos()).abs()),
+                |_, _, t, y| {
+                    worst = worst.max((y[0] - (2.0 * t).cos()).abs());
+                    Ok(())
+                },
             )
             .unwrap();
             (worst, stats)
@@ -508,7 +605,7 @@ mod tests {
         let r = integrate(
             &mut sys,
             0.0,
-            [1.0],
+            &[1.0],
             0.1,
             20,
             Method::DormandPrince {
@@ -516,7 +613,7 @@ mod tests {
                 atol: 1e-8,
                 max_step: 0.1,
             },
-            |_, _| {},
+            |_, _, _, _| Ok(()),
         );
         match r {
             Err(IntegrationError::StepSizeUnderflow { t, .. })
@@ -529,11 +626,11 @@ mod tests {
         let r = integrate(
             &mut sys,
             0.0,
-            [1.0],
+            &[1.0],
             0.1,
             20,
             Method::Rk4 { step: 0.1 },
-            |_, _| {},
+            |_, _, _, _| Ok(()),
         );
         match r {
             Err(IntegrationError::Diverged { t, .. }) => assert!(t > 0.9 && t < 2.0, "{t}"),
@@ -544,27 +641,31 @@ mod tests {
     #[test]
     fn model_errors_carry_the_time() {
         struct Fails;
-        impl OdeSystem<1> for Fails {
+        impl OdeSystem for Fails {
             type Error = String;
-            fn derivative(&mut self, t: f64, _y: &[f64; 1]) -> Result<[f64; 1], String> {
+            fn dimension(&self) -> usize {
+                1
+            }
+            fn derivative(&mut self, t: f64, _y: &[f64], dy: &mut [f64]) -> Result<(), String> {
                 if t > 0.25 {
                     Err("singular".into())
                 } else {
-                    Ok([1.0])
+                    dy[0] = 1.0;
+                    Ok(())
                 }
             }
         }
         let r = integrate(
             &mut Fails,
             0.0,
-            [0.0],
+            &[0.0],
             0.1,
             5,
             Method::Rk4 { step: 0.05 },
-            |_, _| {},
+            |_, _, _, _| Ok(()),
         );
         match r {
-            Err(IntegrationError::Model { t, source }) => {
+            Err(IntegrationError::Model { t, source, .. }) => {
                 assert_eq!(source, "singular");
                 assert!((t - 0.275).abs() < 1e-12, "{t}");
             }

@@ -1,15 +1,10 @@
 //! Writing runs: CSV time series, JSON summaries, the figures of the paper.
 
-use super::run::{COLUMNS, Record};
+use super::run::Record;
 use super::scenario::Stat;
 use crate::plot::{self, Curve, Panel, TimeSeries};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-
-/// Units of [`COLUMNS`], for the CSV header.
-pub const UNITS: [&str; 13] = [
-    "s", "m", "rad", "rad", "m", "rad", "rad", "m/s", "rad/s", "rad/s", "m/s", "rad/s", "rad/s",
-];
 
 /// Creates `dir` (and parents), with an error naming it.
 pub fn ensure_dir(dir: &Path) -> Result<(), String> {
@@ -21,24 +16,13 @@ pub fn write_text(path: &Path, text: &str) -> Result<(), String> {
     std::fs::write(path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
 
-/// The time series as CSV: a header `t_s,z_m,phi_rad,...` and one row per output time.
-/// Numbers are written in Rust's shortest round-trip form: the same run gives the same bytes.
-pub fn csv(record: &Record) -> String {
-    let mut s = String::with_capacity(record.rows.len() * 13 * 14);
-    let header: Vec<String> = COLUMNS
-        .iter()
-        .zip(UNITS)
-        .map(|(c, u)| format!("{c}_{}", u.replace('/', "_per_")))
-        .collect();
-    s.push_str(&header.join(","));
+/// The rows kept in `record` as CSV (every row, when the record kept them all).
+pub fn csv_of_rows(record: &Record) -> String {
+    let mut s = super::run::csv_header(&record.channels);
     s.push('\n');
     for row in &record.rows {
-        for (j, v) in row.iter().enumerate() {
-            if j > 0 {
-                s.push(',');
-            }
-            let _ = write!(s, "{v}");
-        }
+        let cells: Vec<String> = row.iter().map(|v| v.to_string()).collect();
+        s.push_str(&cells.join(","));
         s.push('\n');
     }
     s
@@ -54,7 +38,7 @@ pub fn summary_json(stats: &[Stat]) -> serde_json::Value {
     let mut m = serde_json::Map::new();
     for s in stats {
         m.insert(
-            s.name.to_string(),
+            s.name.clone(),
             serde_json::json!({"unit": s.unit, "rms": round6(s.rms), "max": round6(s.max_abs)}),
         );
     }
@@ -82,9 +66,7 @@ fn deg(v: Vec<f64>) -> Vec<f64> {
 }
 
 fn col(record: &Record, name: &str) -> Vec<f64> {
-    record
-        .column(name)
-        .expect("the record has every column of COLUMNS")
+    record.column(name).unwrap_or_default()
 }
 
 /// The analogue of the paper's Figs. 5, 7, 9: heave, roll and pitch.
@@ -125,32 +107,27 @@ pub fn ship_figure(base: &Path, title: &str, record: &Record) -> Result<PathBuf,
     Ok(png)
 }
 
-/// The analogue of the paper's Figs. 6, 8, 10: trolley position and the two sway angles.
+/// The analogue of the paper's Figs. 6, 8, 10: trolley position and the two sway angles
+/// (the panels of the coordinates the model has).
 pub fn sway_figure(base: &Path, title: &str, record: &Record) -> Result<PathBuf, String> {
     let t = col(record, "t");
-    let panels = [
-        Panel {
-            y_label: "trolley y (m)".into(),
+    let mut panels = Vec::new();
+    for (name, label, angle) in [
+        ("y", "trolley y (m)", false),
+        ("theta", "longitudinal sway theta (deg)", true),
+        ("delta", "lateral sway delta (deg)", true),
+    ] {
+        let Some(v) = record.column(name) else {
+            continue;
+        };
+        panels.push(Panel {
+            y_label: label.into(),
             curves: vec![Curve {
-                label: "y".into(),
-                values: col(record, "y"),
+                label: name.into(),
+                values: if angle { deg(v) } else { v },
             }],
-        },
-        Panel {
-            y_label: "longitudinal sway theta (deg)".into(),
-            curves: vec![Curve {
-                label: "theta".into(),
-                values: deg(col(record, "theta")),
-            }],
-        },
-        Panel {
-            y_label: "lateral sway delta (deg)".into(),
-            curves: vec![Curve {
-                label: "delta".into(),
-                values: deg(col(record, "delta")),
-            }],
-        },
-    ];
+        });
+    }
     let (_, png) = plot::write(
         base,
         &TimeSeries {

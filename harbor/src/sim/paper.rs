@@ -1,9 +1,8 @@
 //! The paper's Section 3 as one computation: heading, quartering and beam seas at sea
 //! state 3 over several seeds, the statistics per heading, and the observations checked.
 
-use super::eom::GeneratedCrane;
-use super::run::{Record, RunError};
-use super::scenario::{self, Stat, stat};
+use super::run::{Options, Record, RunError};
+use super::scenario::{self, Stat};
 use crate::config::Scenario;
 use crate::ship::Vessel;
 use rayon::prelude::*;
@@ -31,7 +30,6 @@ pub struct Case {
 
 /// Runs every (sea, seed) pair in parallel; `base` gives everything but heading and seed.
 pub fn run_cases(base: &Scenario, vessel: &Vessel, seeds: &[u64]) -> Result<Vec<Case>, String> {
-    let crane = GeneratedCrane::new(&base.crane);
     let jobs: Vec<(usize, u64)> = (0..SEAS.len())
         .flat_map(|i| seeds.iter().map(move |&s| (i, s)))
         .collect();
@@ -42,7 +40,7 @@ pub fn run_cases(base: &Scenario, vessel: &Vessel, seeds: &[u64]) -> Result<Vec<
             sc.sea.heading = heading;
             sc.sea.seed = seed;
             let motion = scenario::ship_motion(&sc, vessel)?;
-            let record = scenario::run_on(&sc, &crane, &motion)
+            let record = scenario::run_on(&sc, &motion, Options::default())
                 .map_err(|e: RunError| format!("{sea} sea, seed {seed}: {e}"))?;
             let stats = scenario::summarize(&record);
             Ok(Case {
@@ -79,12 +77,14 @@ impl Observation {
     }
 }
 
+/// The RMS of `name` in one case; zero for a quantity the model does not have (the trolley
+/// of a model that holds it, the sway of a model without it).
 fn rms(cases: &[Case], sea: &str, seed: u64, name: &str) -> f64 {
     let c = cases
         .iter()
         .find(|c| c.sea == sea && c.seed == seed)
         .expect("every sea was run for every seed");
-    stat(&c.stats, name).rms
+    scenario::stat(&c.stats, name).map_or(0.0, |s| s.rms)
 }
 
 fn combined(cases: &[Case], sea: &str, seed: u64) -> f64 {
@@ -151,12 +151,13 @@ pub fn observations(cases: &[Case], seeds: &[u64]) -> Vec<Observation> {
         .collect()
 }
 
-/// Mean over seeds of the RMS and of the maximum of `name` in `sea`.
+/// Mean over seeds of the RMS and of the maximum of `name` in `sea` (zero where the model
+/// has no such quantity).
 pub fn mean_stat(cases: &[Case], sea: &str, name: &str) -> (f64, f64) {
     let sel: Vec<&Stat> = cases
         .iter()
         .filter(|c| c.sea == sea)
-        .map(|c| stat(&c.stats, name))
+        .filter_map(|c| scenario::stat(&c.stats, name))
         .collect();
     let n = sel.len().max(1) as f64;
     (

@@ -1,306 +1,385 @@
-//! One simulation run: the crane on the moving ship, integrated from a scenario.
+//! One simulation run: a [`Plant`] integrated from a state, its output rows streamed.
 //!
-//! The state is always `(y, theta, delta, y', theta', delta')`. With the trolley free
-//! (`f_y = 0`, the paper's Section 3) or under a PD law `f_y = -kp (y - y_set) - kd y'` the
-//! free-trolley model (`crane`) gives all three accelerations; with the trolley held (the
-//! paper's Section 4) the model `crane_held` gives theta'' and delta'' and y stays where it is.
+//! Memory does not grow with the duration: every output row updates the statistics of
+//! every channel (RMS, largest magnitude, and the RMS of each half of the run) and, when a
+//! writer is given, is written as CSV at once; the [`Record`] keeps at most
+//! [`Options::keep_rows`] rows (every `stride`-th one) for figures.
 
-use super::ode::{self, IntegrationError, Method, OdeSystem};
-use crate::ship::{MotionSample, MotionStepper, ShipMotionSource};
+use super::input::MotionInput;
+use super::ode::{self, IntegrationError, Method};
+use super::plant::{Plant, PlantError, ROPE_LENGTH, SHIP_MOTIONS};
 use std::fmt;
+use std::io::Write;
 
-/// Names of the state components, in order.
-pub const STATE_NAMES: [&str; 6] = ["y", "theta", "delta", "y_d", "theta_d", "delta_d"];
-
-/// How the trolley moves.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum TrolleyLaw {
-    /// `f_y = 0`.
-    Free,
-    /// Locked at its initial position.
-    Held,
-    /// `f_y = -kp (y - set_point) - kd y'`.
-    Pd { set_point: f64, kp: f64, kd: f64 },
+/// A recorded quantity: its name and SI unit.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Channel {
+    /// `theta`, `z_d`, `f_y`.
+    pub name: String,
+    /// SI unit: `rad`, `m/s`.
+    pub unit: String,
 }
 
-/// The equations of motion the simulator integrates (implemented on the generated crate).
-pub trait CraneEquations {
-    /// Free trolley: `(y'', theta'', delta'')` for `q = (y, theta, delta)` and force `f_y`.
-    fn free(
-        &self,
-        q: [f64; 3],
-        q_d: [f64; 3],
-        ship: &MotionSample,
-        f_y: f64,
-    ) -> Result<[f64; 3], String>;
-    /// Held trolley at `y`: `(theta'', delta'')`.
-    fn held(
-        &self,
-        y: f64,
-        q: [f64; 2],
-        q_d: [f64; 2],
-        ship: &MotionSample,
-    ) -> Result<[f64; 2], String>;
-}
-
-/// Ship motion as the integrator asks for it: at any time, possibly in increasing order.
-pub trait MotionInput {
-    /// Heave, roll, pitch and their derivatives at time `t`.
-    fn motion(&mut self, t: f64) -> MotionSample;
-    /// The motion at `t0 + k dt`, k = 0..=n, for the recorded rows (after the run).
-    fn replay(&mut self, t0: f64, dt: f64, n: usize) -> Vec<MotionSample> {
-        (0..=n).map(|k| self.motion(t0 + k as f64 * dt)).collect()
-    }
-}
-
-impl<F: FnMut(f64) -> MotionSample> MotionInput for F {
-    fn motion(&mut self, t: f64) -> MotionSample {
-        self(t)
-    }
-}
-
-/// Direct evaluation of every component at every call (any time, as the adaptive method
-/// needs).
-pub struct Direct<'a>(pub &'a ShipMotionSource);
-
-impl MotionInput for Direct<'_> {
-    fn motion(&mut self, t: f64) -> MotionSample {
-        self.0.sample(t)
-    }
-}
-
-/// For fixed steps: the samples on the grid `t0 + k dt` come from the rotation recurrence of
-/// [`MotionStepper`] (no sine recomputed per step); the last three are cached, since RK4 asks
-/// for t, t + h/2 (twice) and t + h, and t + h is the next step's t. Times off the grid, or
-/// behind the cache, are evaluated directly.
-pub struct Stepped<'a> {
-    source: &'a ShipMotionSource,
-    stepper: MotionStepper<'a>,
-    t0: f64,
-    dt: f64,
-    /// (grid index, sample) of the most recent grid samples.
-    cache: [(u64, MotionSample); 3],
-    next_index: u64,
-}
-
-impl<'a> Stepped<'a> {
-    /// A cursor on the grid `t0 + k dt`.
-    pub fn new(source: &'a ShipMotionSource, t0: f64, dt: f64) -> Self {
-        Self {
-            source,
-            stepper: source.stepper(t0, dt),
-            t0,
-            dt,
-            cache: [(u64::MAX, MotionSample::default()); 3],
-            next_index: 0,
+impl Channel {
+    fn new(name: impl Into<String>, unit: impl Into<String>) -> Channel {
+        Channel {
+            name: name.into(),
+            unit: unit.into(),
         }
     }
-}
 
-impl MotionInput for Stepped<'_> {
-    fn replay(&mut self, t0: f64, dt: f64, n: usize) -> Vec<MotionSample> {
-        self.source
-            .stepper(t0, dt)
-            .take(n + 1)
-            .map(|(_, s)| s)
-            .collect()
+    /// Whether the channel is an angle or an angular rate (reported in degrees).
+    pub fn is_angle(&self) -> bool {
+        self.unit.starts_with("rad")
     }
 
-    fn motion(&mut self, t: f64) -> MotionSample {
-        let x = (t - self.t0) / self.dt;
-        let k = x.round();
-        if k < 0.0 || (x - k).abs() > 1e-6 {
-            return self.source.sample(t);
-        }
-        let k = k as u64;
-        if let Some((_, s)) = self.cache.iter().find(|(i, _)| *i == k) {
-            return *s;
-        }
-        if k < self.next_index || k > self.next_index + 4 {
-            return self.source.sample(t);
-        }
-        let mut last = MotionSample::default();
-        while self.next_index <= k {
-            last = self.stepper.next_sample();
-            self.cache.rotate_left(1);
-            self.cache[2] = (self.next_index, last);
-            self.next_index += 1;
-        }
-        last
-    }
-}
-
-/// A measured motion on a uniform grid, linearly interpolated between samples.
-#[derive(Clone, Debug)]
-pub struct Tabulated {
-    pub t0: f64,
-    pub dt: f64,
-    pub samples: Vec<MotionSample>,
-}
-
-impl MotionInput for Tabulated {
-    fn motion(&mut self, t: f64) -> MotionSample {
-        let n = self.samples.len();
-        let x = ((t - self.t0) / self.dt).clamp(0.0, (n - 1) as f64);
-        let i = (x.floor() as usize).min(n.saturating_sub(2));
-        let f = x - i as f64;
-        if n == 1 || f.abs() < 1e-9 {
-            return self.samples[i.min(n - 1)];
-        }
-        let (a, b) = (&self.samples[i], &self.samples[i + 1]);
-        let lerp = |p: &[f64; 3], q: &[f64; 3]| {
-            [
-                p[0] + f * (q[0] - p[0]),
-                p[1] + f * (q[1] - p[1]),
-                p[2] + f * (q[2] - p[2]),
-            ]
-        };
-        let (a, b) = (a.to_array(), b.to_array());
-        MotionSample::from_array(std::array::from_fn(|j| lerp(&a[j], &b[j])))
-    }
-}
-
-/// The first-order system integrated.
-pub struct CraneSystem<'m, E, M> {
-    pub equations: &'m E,
-    pub motion: M,
-    pub law: TrolleyLaw,
-}
-
-/// A right-hand side that cannot be evaluated.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ModelError(pub String);
-
-impl fmt::Display for ModelError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-/// |cos theta| below this: the load is at the height of the trolley, the mass matrix is
-/// singular (M33 = m_p l^2 cos^2 theta).
-pub const SINGULAR_COS_THETA: f64 = 1e-6;
-
-impl<E: CraneEquations, M: MotionInput> OdeSystem<6> for CraneSystem<'_, E, M> {
-    type Error = ModelError;
-
-    fn derivative(&mut self, t: f64, x: &[f64; 6]) -> Result<[f64; 6], ModelError> {
-        if x[1].cos().abs() < SINGULAR_COS_THETA {
-            return Err(ModelError(format!(
-                "singular state: theta = {:.4} deg, the load is level with the trolley",
-                x[1].to_degrees()
-            )));
-        }
-        let s = self.motion.motion(t);
-        let q = [x[0], x[1], x[2]];
-        let q_d = [x[3], x[4], x[5]];
-        let acc = match self.law {
-            TrolleyLaw::Free => self.equations.free(q, q_d, &s, 0.0),
-            TrolleyLaw::Pd { set_point, kp, kd } => {
-                let f_y = -kp * (x[0] - set_point) - kd * x[3];
-                self.equations.free(q, q_d, &s, f_y)
-            }
-            TrolleyLaw::Held => self
-                .equations
-                .held(x[0], [x[1], x[2]], [x[4], x[5]], &s)
-                .map(|a| [0.0, a[0], a[1]]),
-        }
-        .map_err(ModelError)?;
-        let y_d = if self.law == TrolleyLaw::Held {
-            0.0
+    /// The unit in reports: degrees for angles.
+    pub fn display_unit(&self) -> String {
+        if self.is_angle() {
+            self.unit.replacen("rad", "deg", 1)
         } else {
-            x[3]
-        };
-        Ok([y_d, x[4], x[5], acc[0], acc[1], acc[2]])
+            self.unit.clone()
+        }
     }
 
-    fn component_name(&self, i: usize) -> String {
-        STATE_NAMES.get(i).copied().unwrap_or("?").to_string()
+    /// The factor from SI to the display unit.
+    pub fn display_scale(&self) -> f64 {
+        if self.is_angle() {
+            180.0 / std::f64::consts::PI
+        } else {
+            1.0
+        }
     }
 }
 
-/// Columns of a recorded time series, SI units (m, rad, m/s, rad/s).
-pub const COLUMNS: [&str; 13] = [
-    "t", "z", "phi", "psi", "y", "theta", "delta", "z_d", "phi_d", "psi_d", "y_d", "theta_d",
-    "delta_d",
-];
+/// Running statistics of one channel, in SI units.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ChannelStats {
+    /// Sum of squares and count, over the whole run.
+    pub sum_sq: f64,
+    pub count: usize,
+    /// Largest magnitude.
+    pub max_abs: f64,
+    /// Sums of squares and counts of the first and second half of the output rows.
+    pub halves: [(f64, usize); 2],
+}
 
-/// A recorded run: one row per output time, in the order of [`COLUMNS`].
+impl ChannelStats {
+    fn add(&mut self, v: f64, second_half: bool) {
+        self.sum_sq += v * v;
+        self.count += 1;
+        self.max_abs = self.max_abs.max(v.abs());
+        let h = &mut self.halves[usize::from(second_half)];
+        h.0 += v * v;
+        h.1 += 1;
+    }
+
+    /// Root mean square about zero.
+    pub fn rms(&self) -> f64 {
+        (self.sum_sq / self.count.max(1) as f64).sqrt()
+    }
+
+    /// RMS of the first (0) or second (1) half of the run.
+    pub fn rms_half(&self, k: usize) -> f64 {
+        let (s, n) = self.halves[k];
+        (s / n.max(1) as f64).sqrt()
+    }
+}
+
+/// A run: the channels, the rows kept, and the exact statistics of every row.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Record {
-    pub rows: Vec<[f64; 13]>,
-    pub stats: ode::Stats,
+    /// `t` first, then the ship's motions, the coordinates, the rope length (when the
+    /// model prescribes it), their rates, and the inputs.
+    pub channels: Vec<Channel>,
+    /// Every `stride`-th output row (the first included), in the order of `channels`.
+    pub rows: Vec<Vec<f64>>,
+    /// Output rows per kept row.
+    pub stride: usize,
+    /// Statistics of every channel over every output row (`t` included, for uniformity).
+    pub stats: Vec<ChannelStats>,
+    /// What the integration cost.
+    pub ode: ode::Stats,
 }
 
 impl Record {
-    /// Column `name` as a vector.
+    /// The index of channel `name`.
+    pub fn index(&self, name: &str) -> Option<usize> {
+        self.channels.iter().position(|c| c.name == name)
+    }
+
+    /// Channel `name` over the kept rows.
     pub fn column(&self, name: &str) -> Option<Vec<f64>> {
-        let j = COLUMNS.iter().position(|c| *c == name)?;
+        let j = self.index(name)?;
         Some(self.rows.iter().map(|r| r[j]).collect())
+    }
+
+    /// The statistics of channel `name`.
+    pub fn stat(&self, name: &str) -> Option<&ChannelStats> {
+        Some(&self.stats[self.index(name)?])
     }
 }
 
-/// A run that ended early: when and why.
+/// A run that ended early: when, in which state, and why.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunError {
     /// Simulated time at which it happened, when known.
     pub t: Option<f64>,
+    /// The state there, by name, when known.
+    pub state: Vec<(String, f64)>,
     pub message: String,
+}
+
+impl RunError {
+    /// An error before any time was simulated.
+    pub fn setup(message: impl Into<String>) -> RunError {
+        RunError {
+            t: None,
+            state: Vec::new(),
+            message: message.into(),
+        }
+    }
 }
 
 impl fmt::Display for RunError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self.t {
-            Some(t) => write!(f, "simulation stopped at t = {t:.4} s: {}", self.message),
-            None => write!(f, "simulation: {}", self.message),
+            Some(t) => write!(f, "simulation stopped at t = {t:.4} s: {}", self.message)?,
+            None => write!(f, "simulation: {}", self.message)?,
         }
+        if !self.state.is_empty() {
+            let s: Vec<String> = self
+                .state
+                .iter()
+                .map(|(n, v)| {
+                    if n.starts_with("theta") || n.starts_with("delta") {
+                        format!("{n} = {:.4} deg", v.to_degrees())
+                    } else {
+                        format!("{n} = {v:.6}")
+                    }
+                })
+                .collect();
+            write!(f, "; state: {}", s.join(", "))?;
+        }
+        Ok(())
     }
 }
 
 impl std::error::Error for RunError {}
 
-impl From<IntegrationError<ModelError>> for RunError {
-    fn from(e: IntegrationError<ModelError>) -> Self {
-        let t = match &e {
-            IntegrationError::Model { t, .. }
-            | IntegrationError::Diverged { t, .. }
-            | IntegrationError::StepSizeUnderflow { t, .. } => Some(*t),
-            IntegrationError::BadSettings(_) => None,
-        };
-        let message = match e {
-            IntegrationError::Model { source, .. } => source.0,
-            IntegrationError::Diverged { name, value, .. } => {
-                format!("the state diverged ({name} = {value})")
-            }
-            IntegrationError::StepSizeUnderflow { h, .. } => {
-                format!("the adaptive step fell to {h:e} s (stiff or singular state)")
-            }
-            IntegrationError::BadSettings(m) => m,
-        };
-        RunError { t, message }
+/// How a run reports.
+pub struct Options<'w> {
+    /// Rows kept in the record (at least 2); the rest are summarized in the statistics.
+    pub keep_rows: usize,
+    /// Where to stream every output row as CSV (header first), if anywhere.
+    pub csv: Option<&'w mut dyn Write>,
+    /// Called with the fraction of the run done, now and then.
+    pub progress: Option<&'w mut dyn FnMut(f64)>,
+}
+
+impl Default for Options<'_> {
+    fn default() -> Self {
+        Options {
+            keep_rows: 20_001,
+            csv: None,
+            progress: None,
+        }
     }
 }
 
-/// Integrates `system` from `x0` at t = 0 and records every `dt_out` for `n_out` intervals.
-pub fn simulate<E: CraneEquations, M: MotionInput>(
-    system: &mut CraneSystem<'_, E, M>,
-    x0: [f64; 6],
+/// The channels of a plant's record.
+pub fn channels<M: MotionInput>(plant: &Plant<'_, M>) -> Vec<Channel> {
+    let model = plant.model();
+    let ship_units = ["m", "m", "m", "rad", "rad", "rad"];
+    // The paper's three first, then surge, sway and yaw.
+    let ship_order = [2usize, 3, 4, 0, 1, 5];
+    let hoists = model.prescribed().iter().any(|q| q.name == ROPE_LENGTH);
+    let mut ch = vec![Channel::new("t", "s")];
+    for &m in &ship_order {
+        ch.push(Channel::new(SHIP_MOTIONS[m], ship_units[m]));
+    }
+    for c in model.coordinates() {
+        ch.push(Channel::new(c.name, c.unit));
+    }
+    if hoists {
+        ch.push(Channel::new(ROPE_LENGTH, "m"));
+    }
+    for &m in &ship_order {
+        ch.push(Channel::new(
+            format!("{}_d", SHIP_MOTIONS[m]),
+            format!("{}/s", ship_units[m]),
+        ));
+    }
+    for c in model.coordinates() {
+        ch.push(Channel::new(
+            format!("{}_d", c.name),
+            format!("{}/s", c.unit),
+        ));
+    }
+    if hoists {
+        ch.push(Channel::new(format!("{ROPE_LENGTH}_d"), "m/s"));
+    }
+    for u in model.inputs() {
+        ch.push(Channel::new(u.name, u.unit));
+    }
+    ch
+}
+
+/// The decimals that print `k * dt` exactly for every k: those of `dt` (at most 9).
+pub fn time_decimals(dt: f64) -> usize {
+    (0..=9)
+        .find(|&d| {
+            let scaled = dt * 10f64.powi(d as i32);
+            (scaled - scaled.round()).abs() < 1e-9 * scaled.max(1.0)
+        })
+        .unwrap_or(9)
+}
+
+/// The CSV header of `channels`: `t_s,z_m,phi_rad,...`.
+pub fn csv_header(channels: &[Channel]) -> String {
+    let cols: Vec<String> = channels
+        .iter()
+        .map(|c| {
+            format!(
+                "{}_{}",
+                c.name,
+                c.unit.replace('/', "_per_").replace('^', "")
+            )
+        })
+        .collect();
+    cols.join(",")
+}
+
+/// Integrates `plant` from `x0` at t = 0 and records every `dt_out` for `n_out` intervals.
+pub fn simulate<M: MotionInput>(
+    plant: &mut Plant<'_, M>,
+    x0: &[f64],
     dt_out: f64,
     n_out: usize,
     method: Method,
+    mut opts: Options<'_>,
 ) -> Result<Record, RunError> {
-    let mut rows = Vec::with_capacity(n_out + 1);
-    // The ship motion of the rows is replayed on the output grid after the run.
-    let mut times_states = Vec::with_capacity(n_out + 1);
-    let stats = ode::integrate(system, 0.0, x0, dt_out, n_out, method, |t, x| {
-        times_states.push((t, *x))
-    })?;
-    let motions = system.motion.replay(0.0, dt_out, n_out);
-    for ((t, x), s) in times_states.into_iter().zip(motions) {
-        rows.push([
-            t, s.heave[0], s.roll[0], s.pitch[0], x[0], x[1], x[2], s.heave[1], s.roll[1],
-            s.pitch[1], x[3], x[4], x[5],
-        ]);
+    let channels = channels(plant);
+    let n = plant.model().coordinates().len();
+    let hoists = channels.iter().any(|c| c.name == ROPE_LENGTH);
+    let nu = plant.model().inputs().len();
+    let rope_slot = plant
+        .model()
+        .prescribed()
+        .iter()
+        .position(|q| q.name == ROPE_LENGTH);
+    let stride = (n_out + 1).div_ceil(opts.keep_rows.max(2));
+    let decimals = time_decimals(dt_out);
+    let mut record = Record {
+        stats: vec![ChannelStats::default(); channels.len()],
+        channels,
+        rows: Vec::with_capacity((n_out / stride + 2).min(opts.keep_rows + 1)),
+        stride,
+        ode: ode::Stats::default(),
+    };
+    if let Some(w) = opts.csv.as_deref_mut() {
+        writeln!(w, "{}", csv_header(&record.channels))
+            .map_err(|e| RunError::setup(format!("cannot write the time series: {e}")))?;
     }
-    Ok(Record { rows, stats })
+    let ship_order = [2usize, 3, 4, 0, 1, 5];
+    let mut row: Vec<f64> = Vec::with_capacity(record.channels.len());
+    let mut line = String::new();
+    let report_every = (n_out / 200).max(1);
+    let result = ode::integrate(plant, 0.0, x0, dt_out, n_out, method, |plant, k, t, x| {
+        let (ship, s) = plant.prescribed_at(t);
+        let modes = ship.to_array();
+        let rope = rope_slot.map(|j| [s[3 * j], s[3 * j + 1]]);
+        row.clear();
+        row.push(k as f64 * dt_out);
+        row.extend(ship_order.iter().map(|&m| modes[m][0]));
+        row.extend_from_slice(&x[..n]);
+        if hoists {
+            row.push(rope.map_or(f64::NAN, |r| r[0]));
+        }
+        row.extend(ship_order.iter().map(|&m| modes[m][1]));
+        row.extend_from_slice(&x[n..]);
+        if hoists {
+            row.push(rope.map_or(f64::NAN, |r| r[1]));
+        }
+        if nu > 0 {
+            row.extend_from_slice(plant.inputs_at(t, x).map_err(|e| e.to_string())?);
+        }
+        let second = 2 * k > n_out;
+        for (st, &v) in record.stats.iter_mut().zip(&row) {
+            st.add(v, second);
+        }
+        if k % stride == 0 || k == n_out {
+            record.rows.push(row.clone());
+        }
+        if let Some(w) = opts.csv.as_deref_mut() {
+            use std::fmt::Write as _;
+            line.clear();
+            let _ = write!(line, "{:.*}", decimals, k as f64 * dt_out);
+            for v in &row[1..] {
+                let _ = write!(line, ",{v}");
+            }
+            line.push('\n');
+            w.write_all(line.as_bytes())
+                .map_err(|e| format!("cannot write the time series: {e}"))?;
+        }
+        if let Some(p) = opts.progress.as_deref_mut()
+            && k % report_every == 0
+        {
+            p(k as f64 / n_out.max(1) as f64);
+        }
+        Ok(())
+    });
+    match result {
+        Ok(stats) => {
+            record.ode = stats;
+            Ok(record)
+        }
+        Err(e) => Err(run_error(e, &record)),
+    }
+}
+
+fn run_error(e: IntegrationError<PlantError>, record: &Record) -> RunError {
+    let names = |y: &[f64]| -> Vec<(String, f64)> {
+        // The state is (q, q'): the coordinate channels follow the six ship channels.
+        let n = y.len() / 2;
+        (0..y.len())
+            .map(|i| {
+                let base = &record.channels[1 + 6 + (i % n)].name;
+                let name = if i < n {
+                    base.clone()
+                } else {
+                    format!("{base}_d")
+                };
+                (name, y[i])
+            })
+            .collect()
+    };
+    match e {
+        IntegrationError::Model { t, y, source } => RunError {
+            t: Some(t),
+            state: names(&y),
+            message: source.0,
+        },
+        IntegrationError::StepSizeUnderflow { t, h, y } => RunError {
+            t: Some(t),
+            state: names(&y),
+            message: format!("the adaptive step fell to {h:e} s (stiff or singular state)"),
+        },
+        IntegrationError::Diverged { t, name, value } => RunError {
+            t: Some(t),
+            state: Vec::new(),
+            message: format!("the state diverged ({name} = {value:e})"),
+        },
+        IntegrationError::TooManySteps { t, steps } => RunError {
+            t: Some(t),
+            state: Vec::new(),
+            message: format!(
+                "{steps:.3e} steps, beyond the limit of {:.0e}: choose a larger step or a \
+                 shorter duration",
+                ode::MAX_STEPS
+            ),
+        },
+        IntegrationError::BadSettings(m) => RunError::setup(m),
+        IntegrationError::Output(m) => RunError::setup(m),
+    }
 }

@@ -1,0 +1,170 @@
+//! The ranges of every value a user gives, defined once and shared by the scenario files and
+//! every subcommand, with errors that show values readably.
+
+use std::fmt;
+
+/// A closed or half-open range of allowed values of one setting.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Limit {
+    /// Lowest allowed value.
+    pub lo: f64,
+    /// Whether `lo` itself is allowed.
+    pub lo_included: bool,
+    /// Highest allowed value.
+    pub hi: f64,
+    /// What the value is, with its unit.
+    pub what: &'static str,
+}
+
+/// A value outside its range: the key, the value and the range.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OutOfRange {
+    pub key: String,
+    pub value: f64,
+    pub limit: Limit,
+}
+
+impl fmt::Display for OutOfRange {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let l = &self.limit;
+        let lo = if l.lo_included { "from" } else { "above" };
+        write!(
+            f,
+            "{} = {}: {} must be {lo} {} to {}",
+            self.key,
+            readable(self.value),
+            l.what,
+            readable(l.lo),
+            readable(l.hi)
+        )
+    }
+}
+
+impl std::error::Error for OutOfRange {}
+
+/// A number as a reader wants it: plain when moderate, in exponent form when very large or
+/// small (never 309 digits), `NaN` and `inf` as such.
+pub fn readable(v: f64) -> String {
+    if !v.is_finite() || v == 0.0 {
+        return format!("{v}");
+    }
+    let a = v.abs();
+    if (1e-4..1e7).contains(&a) {
+        let s = format!("{v:.6}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        s.to_string()
+    } else {
+        format!("{v:e}")
+    }
+}
+
+impl Limit {
+    const fn closed(lo: f64, hi: f64, what: &'static str) -> Limit {
+        Limit {
+            lo,
+            lo_included: true,
+            hi,
+            what,
+        }
+    }
+
+    const fn positive(hi: f64, what: &'static str) -> Limit {
+        Limit {
+            lo: 0.0,
+            lo_included: false,
+            hi,
+            what,
+        }
+    }
+
+    /// Whether `v` is allowed.
+    pub fn contains(&self, v: f64) -> bool {
+        v.is_finite() && (v > self.lo || (self.lo_included && v == self.lo)) && v <= self.hi
+    }
+
+    /// `Ok(v)` when allowed, else the error naming `key`.
+    pub fn check(&self, key: &str, v: f64) -> Result<f64, OutOfRange> {
+        if self.contains(v) {
+            Ok(v)
+        } else {
+            Err(OutOfRange {
+                key: key.to_string(),
+                value: v,
+                limit: *self,
+            })
+        }
+    }
+}
+
+/// Wave heading chi (deg): the direction the waves travel.
+pub const HEADING: Limit = Limit::closed(-360.0, 360.0, "the wave heading (deg)");
+/// Significant wave height (m): beyond the largest seas on record.
+pub const HS: Limit = Limit::positive(30.0, "the significant wave height (m)");
+/// Mean wave period T1 (s).
+pub const T1: Limit = Limit::closed(1.0, 40.0, "the mean wave period T1 (s)");
+/// Modal wave period Tp (s).
+pub const TP: Limit = Limit::closed(1.0, 50.0, "the modal wave period Tp (s)");
+/// Simulated duration (s): up to a day of sea.
+pub const DURATION: Limit = Limit::positive(86_400.0, "the duration (s)");
+/// RK4 step (s).
+pub const STEP: Limit = Limit::closed(1e-5, 1.0, "the integration step (s)");
+/// Largest adaptive step (s).
+pub const MAX_STEP: Limit = Limit::closed(1e-5, 10.0, "the largest adaptive step (s)");
+/// Output interval (s).
+pub const OUTPUT_INTERVAL: Limit = Limit::closed(1e-4, 3600.0, "the output interval (s)");
+/// Number of wave components.
+pub const COMPONENTS: Limit = Limit::closed(1.0, 100_000.0, "the number of wave components");
+/// Sway damping ratio.
+pub const DAMPING: Limit = Limit::closed(0.0, 2.0, "the sway damping ratio zeta");
+/// Rope length (m).
+pub const ROPE: Limit = Limit::positive(1000.0, "the rope length (m)");
+/// Masses (kg).
+pub const MASS: Limit = Limit::positive(1e8, "a mass (kg)");
+/// Crane dimensions (m).
+pub const LENGTH: Limit = Limit::positive(1000.0, "a crane dimension (m)");
+/// Positions along the ship (m).
+pub const POSITION: Limit = Limit::closed(-1000.0, 1000.0, "a position on the ship (m)");
+/// Gravity (m/s^2).
+pub const GRAVITY: Limit = Limit::positive(100.0, "the gravitational acceleration (m/s^2)");
+/// Gains of a PD law.
+pub const GAIN: Limit = Limit::closed(0.0, 1e12, "a gain");
+/// Initial sway angles (deg): the equations are singular at 90 deg.
+pub const SWAY_ANGLE: Limit = Limit::closed(-89.0, 89.0, "an initial sway angle (deg)");
+/// Initial angular rates (deg/s).
+pub const ANGULAR_RATE: Limit = Limit::closed(-1000.0, 1000.0, "an initial angular rate (deg/s)");
+/// Initial speeds (m/s).
+pub const SPEED: Limit = Limit::closed(-100.0, 100.0, "an initial speed (m/s)");
+/// Hoisting speed (m/s).
+pub const HOIST_SPEED: Limit = Limit::positive(10.0, "the hoisting speed (m/s)");
+/// Hoisting acceleration (m/s^2).
+pub const HOIST_ACCEL: Limit = Limit::positive(20.0, "the hoisting acceleration (m/s^2)");
+/// Start time of a move (s).
+pub const START: Limit = Limit::closed(0.0, 86_400.0, "a start time (s)");
+/// Seeds per case in studies.
+pub const SEEDS: Limit = Limit::closed(1.0, 1000.0, "the number of seeds");
+
+/// Output rows beyond which a time series is not written (about 2 GB of CSV): raise the
+/// output interval instead.
+pub const MAX_OUTPUT_ROWS: f64 = 1e7;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_are_readable() {
+        assert_eq!(readable(1e308), "1e308");
+        assert_eq!(readable(0.88), "0.88");
+        assert_eq!(readable(400.0), "400");
+        assert_eq!(readable(-360.0), "-360");
+        assert_eq!(readable(1e-9), "1e-9");
+        let e = HEADING.check("sea.heading", 400.0).unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "sea.heading = 400: the wave heading (deg) must be from -360 to 360"
+        );
+        let e = HS.check("--hs", 1e300).unwrap_err().to_string();
+        assert!(e.contains("1e300") && e.len() < 120, "{e}");
+        assert!(HS.check("hs", 0.0).is_err() && HS.check("hs", 30.0).is_ok());
+    }
+}
