@@ -1,6 +1,7 @@
 //! Sea, ship motion and simulation of the mobile harbor crane.
 
 pub mod config;
+pub mod linear;
 pub mod plot;
 pub mod sea;
 pub mod ship;
