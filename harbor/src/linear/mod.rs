@@ -17,7 +17,8 @@
 //!
 //! Module map: [`model`] (the input type, its checks and poles), [`transfer`] (H(w)),
 //! [`grid`] (the frequency grid, refined at the poles), [`stats`] (moments and Rayleigh
-//! statistics) and [`response`] (ship RAOs, response RAOs, one sea state).
+//! statistics), [`response`] (ship RAOs, response RAOs, one sea state) and [`scatter`]
+//! (scatter diagrams and their CSV format).
 //!
 //! Every function returns a plain result struct (serializable with serde) or a
 //! [`LinearError`] that names what is wrong and where; nothing here panics on bad input or
@@ -26,6 +27,7 @@
 pub mod grid;
 pub mod model;
 pub mod response;
+pub mod scatter;
 pub mod stats;
 pub mod transfer;
 
@@ -38,5 +40,6 @@ pub use response::{
     HeadingResponse, RaoGrid, ResponseRaos, ResponseResult, ResponseSpec, ShipRao, response,
     response_raos,
 };
+pub use scatter::{Cells, PeriodKind, ScatterDiagram};
 pub use stats::{Moments, ResponseStats};
 pub use transfer::{TransferSet, transfer};
