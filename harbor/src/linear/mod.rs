@@ -17,8 +17,10 @@
 //!
 //! Module map: [`model`] (the input type, its checks and poles), [`transfer`] (H(w)),
 //! [`grid`] (the frequency grid, refined at the poles), [`stats`] (moments and Rayleigh
-//! statistics), [`response`] (ship RAOs, response RAOs, one sea state) and [`scatter`]
-//! (scatter diagrams and their CSV format).
+//! statistics), [`response`] (ship RAOs, response RAOs, one sea state), [`scatter`] (scatter
+//! diagrams and their CSV format), [`operability`] (limits over a scatter diagram and
+//! headings) and [`report`] (tables and the polar figure). The method, conventions and file
+//! formats are described in docs/linear-analysis.md.
 //!
 //! Every function returns a plain result struct (serializable with serde) or a
 //! [`LinearError`] that names what is wrong and where; nothing here panics on bad input or
@@ -26,6 +28,8 @@
 
 pub mod grid;
 pub mod model;
+pub mod operability;
+pub mod report;
 pub mod response;
 pub mod scatter;
 pub mod stats;
@@ -36,6 +40,10 @@ mod error;
 pub use error::LinearError;
 pub use grid::{FrequencyGrid, GridSpec};
 pub use model::{Channel, LinearModel, Pole, PoleKind, SHIP_MOTIONS};
+pub use operability::{
+    DEFAULT_DURATION_S, Limit, OperabilityResult, OperabilitySpec, SpectrumFamily, Statistic,
+    headings_every, operability, operability_on, sea_state_spectrum, study_grid,
+};
 pub use response::{
     HeadingResponse, RaoGrid, ResponseRaos, ResponseResult, ResponseSpec, ShipRao, response,
     response_raos,
