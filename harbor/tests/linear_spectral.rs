@@ -3,9 +3,11 @@
 //! fine direct integration, the Rayleigh most probable maximum, and the conventions end to
 //! end against the time domain (a regular wave's steady state and a random sea).
 
-use harbor::linear::grid::FrequencyGrid;
+use harbor::linear::grid::{FrequencyGrid, Refine};
 use harbor::linear::stats::{Moments, rayleigh_mpm};
-use harbor::linear::{Channel, GridSpec, LinearModel, ResponseSpec, ShipRao, response, transfer};
+use harbor::linear::{
+    Channel, GridSpec, LinearModel, ResponseSpec, ShipRao, response, response_rao_at, transfer,
+};
 use harbor::sea::spectrum::t1_from_tz;
 use harbor::sea::{SeaSpec, Spectrum, WaveComponent, WaveField};
 use harbor::ship::{Rao3, RaoSource, ShipMotionSource};
@@ -121,6 +123,30 @@ fn a_uniform_grid_misses_a_narrow_resonance() {
         "refined {} vs {fine}",
         m.m0
     );
+}
+
+/// A resonance that A does not know (the ship's own, in its RAO) is refined on request:
+/// a 0.5 % peak at 0.5 rad/s given in `refine` integrates to 1e-6, and without it the base
+/// grid (1.5 % steps, three times the half-width) is off by more than 1e-4.
+#[test]
+fn refinement_at_a_given_resonance() {
+    let (w0, zeta) = (0.5f64, 0.005);
+    let f = |w: f64| w0.powi(4) * h2(w, w0, zeta);
+    let fine = simpson(f, 0.05, 4.0, 4_000_000);
+    let spec = GridSpec {
+        refine: vec![Refine {
+            omega: w0,
+            half_width: zeta * w0,
+        }],
+        ..GridSpec::default()
+    };
+    let refined = FrequencyGrid::new(&spec, &[]).unwrap();
+    let plain = FrequencyGrid::new(&GridSpec::default(), &[]).unwrap();
+    let (a, b) = (refined.integrate(|_, w| f(w)), plain.integrate(|_, w| f(w)));
+    assert!((a / fine - 1.0).abs() < 1e-6, "refined {a} vs {fine}");
+    assert!((b / fine - 1.0).abs() > 1e-4, "plain {b} vs {fine}");
+    assert_eq!(refined.refined_at, vec![w0]);
+    assert_eq!((refined.len(), plain.len()), (340, 300));
 }
 
 /// The sigma of a lightly damped oscillator (2 % at 1.1 rad/s) in an ITTC sea, from
@@ -330,13 +356,21 @@ fn regular_wave_steady_state_matches_the_response_rao() {
         )
         .unwrap();
         let src = ShipMotionSource::new(&waves, &ship);
+        let amp = c(0.0, theta - PI / 2.0).exp() * 0.7;
+        let x_exact: Vec<Complex64> = response_rao_at(&model, &six(&ship), w, heading)
+            .unwrap()
+            .into_iter()
+            .map(|r| r * amp)
+            .collect();
+        // The library's combination against the sum written out here.
         let h = transfer(&model, w).unwrap();
         let r6 = six(&ship).rao6(w, heading);
         let modes = model.ship_modes().unwrap();
-        let amp = c(0.0, theta - PI / 2.0).exp() * 0.7;
-        let x_exact: Vec<Complex64> = (0..4)
-            .map(|j| (0..3).map(|k| h[(j, k)] * r6[modes[k]]).sum::<Complex64>() * amp)
-            .collect();
+        for (j, x) in x_exact.iter().enumerate() {
+            let by_hand: Complex64 =
+                (0..3).map(|k| h[(j, k)] * r6[modes[k]]).sum::<Complex64>() * amp;
+            assert!((x - by_hand).norm() <= 1e-12 * by_hand.norm());
+        }
         let mut worst = 0.0f64;
         let dt = 0.005;
         simulate(&model, &src, dt, 120_000, |t, x| {

@@ -38,7 +38,7 @@ pub mod transfer;
 mod error;
 
 pub use error::LinearError;
-pub use grid::{FrequencyGrid, GridSpec};
+pub use grid::{FrequencyGrid, GridSpec, Refine};
 pub use model::{Channel, LinearModel, Pole, PoleKind, SHIP_MOTIONS};
 pub use operability::{
     DEFAULT_DURATION_S, Limit, OperabilityResult, OperabilitySpec, SpectrumFamily, Statistic,
@@ -46,7 +46,7 @@ pub use operability::{
 };
 pub use response::{
     HeadingResponse, RaoGrid, ResponseRaos, ResponseResult, ResponseSpec, ShipRao, response,
-    response_raos,
+    response_rao_at, response_raos,
 };
 pub use scatter::{Cells, PeriodKind, ScatterDiagram};
 pub use stats::{Moments, ResponseStats};

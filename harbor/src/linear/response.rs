@@ -270,6 +270,33 @@ pub fn response(
     })
 }
 
+/// The complex response RAOs R_j(w, beta) of every state (coordinates, then rates) at one
+/// frequency `omega` (rad/s, > 0) and heading, per metre of wave amplitude: the same path as
+/// [`response`], for checks and tables at chosen frequencies.
+pub fn response_rao_at(
+    model: &LinearModel,
+    rao: &dyn ShipRao,
+    omega: f64,
+    heading_deg: f64,
+) -> Result<Vec<Complex64>, LinearError> {
+    let poles = model.stable_poles()?;
+    let modes = model.ship_modes()?;
+    // A grid has two points; the second is not used.
+    let grid = FrequencyGrid::from_points(vec![omega, 2.0 * omega])?;
+    let transfer = TransferSet::new(model, &grid.omega)?;
+    let p = Prepared {
+        poles,
+        grid,
+        transfer,
+        modes,
+    };
+    let raos = RaoGrid::evaluate(rao, &p.grid.omega, &[heading_deg])?;
+    let all: Vec<usize> = (0..2 * model.n()).collect();
+    let r = response_at(&p, &raos, 0, &all);
+    let nw = p.grid.len();
+    Ok(all.iter().map(|&j| r[j * nw]).collect())
+}
+
 /// The response RAOs of every state at one heading: amplitude (unit per metre of wave
 /// amplitude) and phase (deg, WAMIT's convention) at each grid frequency.
 #[derive(Clone, Debug, PartialEq, Serialize)]

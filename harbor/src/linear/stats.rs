@@ -92,7 +92,7 @@ pub struct ResponseStats {
 impl ResponseStats {
     /// The statistics of channel `c` from the response spectrum `density` at the grid's
     /// frequencies, over a duration `duration_s` (checked with [`check_duration`]).
-    pub fn from_density(
+    pub(crate) fn from_density(
         c: &Channel,
         grid: &FrequencyGrid,
         density: &[f64],
