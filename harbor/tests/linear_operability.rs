@@ -523,3 +523,25 @@ fn bad_studies_are_named() {
     .to_string();
     assert!(e.contains("motion `z` is not a ship motion"), "{e}");
 }
+
+/// A study read from JSON needs only its limits; unknown keys are refused.
+#[test]
+fn spec_from_json() {
+    let s: OperabilitySpec =
+        serde_json::from_str(r#"{"limits": [{"channel": "theta", "max": 0.01745}]}"#).unwrap();
+    assert_eq!(s, OperabilitySpec::new(vec![Limit::new("theta", 0.01745)]));
+    let s: OperabilitySpec = serde_json::from_str(
+        r#"{"limits": [{"channel": "y", "max": 0.5}],
+            "statistic": {"kind": "significant_amplitude"},
+            "family": {"kind": "jonswap", "gamma": 3.3},
+            "grid": {"base_points": 400}}"#,
+    )
+    .unwrap();
+    assert_eq!(s.statistic, Statistic::SignificantAmplitude);
+    assert_eq!(s.family, SpectrumFamily::Jonswap { gamma: 3.3 });
+    assert_eq!((s.grid.base_points, s.grid.omega_max), (400, 4.0));
+    let e = serde_json::from_str::<OperabilitySpec>(r#"{"limits": [], "headings": [0]}"#)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("unknown field `headings`"), "{e}");
+}

@@ -39,9 +39,10 @@ pub struct Refine {
     pub half_width: f64,
 }
 
-/// How to build a [`FrequencyGrid`].
+/// How to build a [`FrequencyGrid`]. Read from JSON or TOML, omitted fields take their
+/// defaults.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct GridSpec {
     /// Lowest frequency (rad/s), > 0.
     pub omega_min: f64,

@@ -118,9 +118,10 @@ pub fn sea_state_spectrum(
     }
 }
 
-/// An operability study.
+/// An operability study. Read from JSON or TOML, every field but `limits` may be left out
+/// and takes its default ([`OperabilitySpec::new`]).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct OperabilitySpec {
     /// Headings (deg; the direction the waves travel, 180 = head sea).
     pub headings_deg: Vec<f64>,
@@ -128,6 +129,13 @@ pub struct OperabilitySpec {
     pub statistic: Statistic,
     pub family: SpectrumFamily,
     pub grid: GridSpec,
+}
+
+impl Default for OperabilitySpec {
+    /// [`OperabilitySpec::new`] without limits (a study needs at least one).
+    fn default() -> Self {
+        OperabilitySpec::new(Vec::new())
+    }
 }
 
 impl OperabilitySpec {
