@@ -161,24 +161,29 @@ pub fn response_table(r: &ResponseResult) -> String {
 }
 
 /// Writes the polar figure of the operability (percent of time within the limits against
-/// heading, all limits and each alone) as `<base>.svg` and `<base>.png`.
+/// heading, each limit alone and all together) as `<base>.svg` and `<base>.png`.
 pub fn write_operability_polar(
     base: &Path,
     r: &OperabilityResult,
 ) -> Result<(PathBuf, PathBuf), LinearError> {
-    let mut curves = vec![Curve {
-        label: "all limits".into(),
-        values: r.operability.iter().map(|v| 100.0 * v).collect(),
-    }];
-    for (l, (lim, unit)) in r.limits.iter().zip(&r.limit_units).enumerate() {
-        curves.push(Curve {
+    // Each limit alone first, all limits last: drawn on top where it equals the binding one.
+    let mut curves: Vec<Curve> = r
+        .limits
+        .iter()
+        .zip(&r.limit_units)
+        .enumerate()
+        .map(|(l, (lim, unit))| Curve {
             label: limit_label(lim, unit),
             values: r.operability_by_limit[l]
                 .iter()
                 .map(|v| 100.0 * v)
                 .collect(),
-        });
-    }
+        })
+        .collect();
+    curves.push(Curve {
+        label: "all limits".into(),
+        values: r.operability.iter().map(|v| 100.0 * v).collect(),
+    });
     let title = format!(
         "Operability over {}: {}",
         r.scatter,
