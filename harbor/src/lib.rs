@@ -3,6 +3,7 @@
 pub mod config;
 pub mod control;
 pub mod limits;
+pub mod linear;
 pub mod plot;
 pub mod sea;
 pub mod ship;
