@@ -12,6 +12,9 @@ pub mod crane_held;
 /// The ship-mounted container crane with the ship in all six motions, hoisting and sway damping: q = (y, theta, delta).
 #[rustfmt::skip]
 pub mod crane6;
+/// The ship-mounted container crane with the gantry and the trolley driven: q = (x, y, theta, delta).
+#[rustfmt::skip]
+pub mod crane_gantry;
 #[rustfmt::skip]
 mod common;
 #[rustfmt::skip]
@@ -20,7 +23,7 @@ pub use common::{
     EomError, Jacobians, Linearization, Model, Quantity, linearize, solve_mass_matrix_dyn,
 };
 /// The models of this crate, by name.
-pub const MODELS: [&str; 3] = ["crane", "crane_held", "crane6"];
+pub const MODELS: [&str; 4] = ["crane", "crane_held", "crane6", "crane_gantry"];
 /// The model `name` with its default parameters, behind the one interface of
 /// [`Model`].
 pub fn model(name: &str) -> Option<Box<dyn Model>> {
@@ -28,6 +31,7 @@ pub fn model(name: &str) -> Option<Box<dyn Model>> {
         "crane" => Some(Box::new(crane::Params::default())),
         "crane_held" => Some(Box::new(crane_held::Params::default())),
         "crane6" => Some(Box::new(crane6::Params::default())),
+        "crane_gantry" => Some(Box::new(crane_gantry::Params::default())),
         _ => None,
     }
 }

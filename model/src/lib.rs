@@ -391,6 +391,87 @@ pub fn crane6() -> System {
     }
 }
 
+/// The crane with both drives: the gantry x along the ship's x axis (driven by f_x) and the
+/// trolley y along the boom (driven by f_y), the load hanging as in eq. (7); the ship in all
+/// six motions, the rope length l(t) prescribed and the sway damped as in `crane6`.
+/// q = (x, y, theta, delta). The gantry's moving mass m_g (without the trolley) is at
+/// (x, 0, h) in the ship frame, the trolley at (x, y, h).
+pub fn crane_gantry() -> System {
+    let s = Symbols::new();
+    let ship = ShipMotion6::new();
+    let l = DynamicSymbol::prescribed("l");
+    let b = Expr::parameter("b");
+    let m_g = Expr::parameter("m_g");
+    let x = DynamicSymbol::coordinate("x");
+    let y = DynamicSymbol::coordinate("y");
+    let theta = DynamicSymbol::coordinate("theta");
+    let delta = DynamicSymbol::coordinate("delta");
+    let f_x = Input::new(
+        "f_x",
+        "N",
+        "Force f_x of the gantry drive along the ship's x axis",
+    );
+    let f_y = trolley_force();
+    let t = ship.transform();
+    let p_g = trolley_position(&t, x.q, Expr::ZERO, s.h);
+    let p_t = trolley_position(&t, x.q, y.q, s.h);
+    let (kinetic, potential) = trolley_and_load(&s, p_t, l.q, theta.q, delta.q);
+    let v_g = velocity(&p_g);
+    let kinetic = kinetic + half() * m_g * speed_squared(&v_g);
+    let potential = potential + m_g * s.g * p_g.z;
+    let mut parameters = s.table_1(false, false);
+    parameters.insert(
+        0,
+        param(
+            m_g,
+            40000.0,
+            "kg",
+            "Moving mass m_g of the gantry (without the trolley)",
+        ),
+    );
+    parameters.push(param(
+        b,
+        0.0,
+        "N m s",
+        "Sway damping b of D = b (theta'^2 + delta'^2) / 2; b = 2 zeta m_p l^2 sqrt(g / l) \
+         gives the damping ratio zeta of the small-angle pendulum",
+    ));
+    let mut prescribed = ship.declared();
+    prescribed.push(Prescribed::new(l, "m", "Rope length l (hoisting)"));
+    System {
+        name: "crane_gantry".into(),
+        doc: "The ship-mounted container crane with the gantry and the trolley driven: \
+              q = (x, y, theta, delta).\n\nThe gantry runs along the ship's x axis (x, driven \
+              by f_x), the trolley along the boom (y, driven by f_y); the load hangs at rope \
+              length l below the trolley (eq. 7). The ship moves in all six motions as in \
+              `crane6`, the rope length is prescribed and the sway damped by \
+              D = b (theta'^2 + delta'^2) / 2."
+            .into(),
+        parameters,
+        coordinates: vec![
+            coord(x, "m", "Gantry position x along the ship's x axis"),
+            coord(y, "m", "Trolley position y along the boom"),
+            coord(theta, "rad", "Longitudinal sway angle theta"),
+            coord(delta, "rad", "Lateral sway angle delta"),
+        ],
+        prescribed,
+        forces: vec![f_x.symbol, f_y.symbol, Expr::ZERO, Expr::ZERO],
+        inputs: vec![f_x, f_y],
+        kinetic_energy: kinetic,
+        potential_energy: potential,
+        dissipation: half() * b * (theta.qd.powi(2) + delta.qd.powi(2)),
+        regular: vec![theta.q.cos()],
+        notes: Notes {
+            excitation: "the ship's motion and the hoisting".into(),
+            ..crane_notes(
+                "surge x_s, sway y_s, heave z (m), roll phi, pitch psi, yaw chi (rad) and the \
+                 rope length l (m)",
+            )
+        },
+        ..Default::default()
+    }
+}
+
 /// The rope as a chain of `k` rigid links (k >= 1): link j has length l/k, carries the mass
 /// m_p/k at its lower end, and hangs at angles (theta_j, delta_j) in the inertial frame;
 /// q = (y, theta_1, delta_1, ..., theta_k, delta_k). `chain(1)` is the paper's model.
@@ -450,5 +531,5 @@ fn coord(symbol: DynamicSymbol, unit: &str, doc: &str) -> Coordinate {
 
 /// Every model whose code is checked in under `generated/`.
 pub fn all() -> Vec<System> {
-    vec![crane(), crane_held(), crane6()]
+    vec![crane(), crane_held(), crane6(), crane_gantry()]
 }

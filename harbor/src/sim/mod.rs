@@ -3,6 +3,7 @@
 
 pub mod hoist;
 pub mod input;
+pub mod linearize;
 pub mod measured;
 pub mod ode;
 pub mod output;
