@@ -445,7 +445,13 @@ pub trait Model: std::fmt::Debug + Send + Sync {
         u: &[f64],
         held: &[bool],
     ) -> Result<Linearization, EomError> {
-        let j = self.jacobians(q, q_d, s, u)?;
+        let n = self.coordinates().len();
+        check_len(self.name(), "held", held.len(), n)?;
+        check_len(self.name(), "q_d", q_d.len(), n)?;
+        let still: Vec<f64> = (0..n)
+            .map(|i| if held[i] { 0.0 } else { q_d[i] })
+            .collect();
+        let j = self.jacobians(q, &still, s, u)?;
         linearize(&j, held, self.name(), self.singular())
     }
     /// q'' of the coordinates not `held`, the held ones kept still (q_i' = q_i'' = 0,

@@ -31,6 +31,8 @@
 //! rao = "builtin"     # or the path of a WAMIT .4 file (relative to this file)
 //! # wamit = "semisub" # or, instead of rao: the prefix of WAMIT's coefficient files
 //! #                   # semisub.1, .3, .hst, .frc (.out or .gdf), the RAOs solved from them
+//! motions = "all"     # the ship motions that drive the crane: "all" six (what the model
+//!                     # prescribes of them) or "paper" (heave, roll, pitch only)
 //!
 //! [sea]
 //! hs = 0.88           # significant wave height H_1/3, m (sea state 3)
@@ -212,6 +214,31 @@ pub enum RaoSource {
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Vessel {
     pub rao: RaoSource,
+    /// The ship motions that drive the crane: all six, or the paper's three (heave, roll,
+    /// pitch; surge, sway and yaw held at zero).
+    pub motions: ShipMotions,
+}
+
+/// Which ship motions drive the crane.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+pub enum ShipMotions {
+    /// Surge, sway, heave, roll, pitch and yaw: what the model prescribes of them.
+    #[default]
+    #[serde(rename = "all")]
+    All,
+    /// Heave, roll and pitch only, as in the paper (eq. 4).
+    #[serde(rename = "paper")]
+    Paper,
+}
+
+impl ShipMotions {
+    /// Which of the six modes (surge..yaw) are used.
+    pub fn mask(self) -> [bool; 6] {
+        match self {
+            ShipMotions::All => [true; 6],
+            ShipMotions::Paper => [false, false, true, true, true, false],
+        }
+    }
 }
 
 impl<'de> Deserialize<'de> for Vessel {
@@ -223,9 +250,12 @@ impl<'de> Deserialize<'de> for Vessel {
             rao: Option<String>,
             #[serde(default)]
             wamit: Option<String>,
+            #[serde(default)]
+            motions: ShipMotions,
         }
         let raw = Raw::deserialize(d)?;
         Ok(Vessel {
+            motions: raw.motions,
             rao: match (raw.rao.as_deref(), raw.wamit.as_deref()) {
                 (Some(_), Some(_)) => {
                     return Err(serde::de::Error::custom(

@@ -5,10 +5,14 @@ use std::process::ExitCode;
 
 mod cli {
     pub mod common;
+    pub mod linear_args;
     pub mod measured;
+    pub mod operability;
     pub mod paper;
+    pub mod response;
     pub mod ship_stats;
     pub mod simulate;
+    pub mod study;
     pub mod sweep;
 }
 
@@ -35,6 +39,13 @@ enum Command {
     Sweep(cli::sweep::Args),
     /// Held-trolley sway on a measured ship motion (t, z, phi, psi CSV), Section 4.
     Measured(cli::measured::Args),
+    /// The crane's response to one sea state in the frequency domain (emitted
+    /// linearization): sigma, significant amplitude, most probable maximum, as JSON.
+    Response(cli::response::Args),
+    /// Operability over a wave scatter diagram: time within limits per heading, limiting Hs.
+    Operability(cli::operability::Args),
+    /// The paper's questions asked again: robustness, linear against nonlinear, headings.
+    Study(cli::study::Args),
 }
 
 fn main() -> ExitCode {
@@ -45,6 +56,9 @@ fn main() -> ExitCode {
         Command::Paper(args) => cli::paper::run(&args),
         Command::Sweep(args) => cli::sweep::run(&args),
         Command::Measured(args) => cli::measured::run(&args),
+        Command::Response(args) => cli::response::run(&args),
+        Command::Operability(args) => cli::operability::run(&args),
+        Command::Study(args) => cli::study::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

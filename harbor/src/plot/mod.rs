@@ -76,6 +76,7 @@ fn draw_stack<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
     t: &[f64],
+    x_label: &str,
     panels: &[Panel],
 ) -> Result<(), PlotError>
 where
@@ -104,7 +105,7 @@ where
             .axis_desc_style((FONT, 15))
             .light_line_style(RGBColor(235, 235, 235));
         if k + 1 == panels.len() {
-            mesh.x_desc("time (s)");
+            mesh.x_desc(x_label);
         }
         mesh.draw().map_err(perr("mesh"))?;
         for (i, c) in panel.curves.iter().enumerate() {
@@ -191,7 +192,24 @@ impl Figure for TimeSeries<'_> {
     where
         DB::ErrorType: 'static,
     {
-        draw_stack(root, self.title, self.t, self.panels)
+        draw_stack(root, self.title, self.t, "time (s)", self.panels)
+    }
+}
+
+/// Stacked panels sharing an x axis other than time (a frequency, a period).
+pub struct Series<'a> {
+    pub title: &'a str,
+    pub x: &'a [f64],
+    pub x_label: &'a str,
+    pub panels: &'a [Panel],
+}
+
+impl Figure for Series<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError>
+    where
+        DB::ErrorType: 'static,
+    {
+        draw_stack(root, self.title, self.x, self.x_label, self.panels)
     }
 }
 

@@ -12,3 +12,4 @@ pub mod plant;
 pub mod run;
 pub mod scenario;
 pub mod smoother;
+pub mod study;

@@ -86,6 +86,8 @@ pub struct Plant<'a, M> {
     held: Vec<bool>,
     sources: Vec<Source>,
     motion: M,
+    /// The ship modes that drive the crane (surge..yaw); the others are held at zero.
+    modes: [bool; 6],
     hoist: Hoist,
     controller: Box<dyn Controller + 'a>,
     /// The signs of the regularity conditions at the start.
@@ -144,6 +146,7 @@ impl<'a, M: MotionInput> Plant<'a, M> {
             held,
             sources,
             motion,
+            modes: [true; 6],
             hoist,
             controller,
             signs: Vec::new(),
@@ -154,6 +157,13 @@ impl<'a, M: MotionInput> Plant<'a, M> {
             q_dd: vec![0.0; n],
             g: vec![0.0; ng],
         })
+    }
+
+    /// Only the ship modes marked in `modes` (surge, sway, heave, roll, pitch, yaw) drive
+    /// the crane; the others are held at zero (the paper's three: heave, roll, pitch).
+    pub fn with_ship_modes(mut self, modes: [bool; 6]) -> Self {
+        self.modes = modes;
+        self
     }
 
     /// The model.
@@ -169,8 +179,13 @@ impl<'a, M: MotionInput> Plant<'a, M> {
     /// The ship motion and the rope length at `t`: the ship's sample and the prescribed
     /// values of the model (value, rate, acceleration of each).
     pub fn prescribed_at(&mut self, t: f64) -> (MotionSample, &[f64]) {
-        let ship = self.motion.motion(t);
-        let modes = ship.to_array();
+        let mut modes = self.motion.motion(t).to_array();
+        for (m, used) in modes.iter_mut().zip(self.modes) {
+            if !used {
+                *m = [0.0; 3];
+            }
+        }
+        let ship = MotionSample::from_array(modes);
         let rope = self.hoist.at(t);
         for (k, src) in self.sources.iter().enumerate() {
             let v = match src {

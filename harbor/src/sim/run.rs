@@ -55,7 +55,8 @@ impl Channel {
 /// Running statistics of one channel, in SI units.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ChannelStats {
-    /// Sum of squares and count, over the whole run.
+    /// Sum, sum of squares and count, over the whole run.
+    pub sum: f64,
     pub sum_sq: f64,
     pub count: usize,
     /// Largest magnitude.
@@ -66,6 +67,7 @@ pub struct ChannelStats {
 
 impl ChannelStats {
     fn add(&mut self, v: f64, second_half: bool) {
+        self.sum += v;
         self.sum_sq += v * v;
         self.count += 1;
         self.max_abs = self.max_abs.max(v.abs());
@@ -77,6 +79,18 @@ impl ChannelStats {
     /// Root mean square about zero.
     pub fn rms(&self) -> f64 {
         (self.sum_sq / self.count.max(1) as f64).sqrt()
+    }
+
+    /// The mean.
+    pub fn mean(&self) -> f64 {
+        self.sum / self.count.max(1) as f64
+    }
+
+    /// The standard deviation (about the mean).
+    pub fn std(&self) -> f64 {
+        (self.sum_sq / self.count.max(1) as f64 - self.mean().powi(2))
+            .max(0.0)
+            .sqrt()
     }
 
     /// RMS of the first (0) or second (1) half of the run.

@@ -239,7 +239,8 @@ pub fn run_setup<'a>(
                 setup.hoist,
                 controller,
             )
-            .map_err(err)?;
+            .map_err(err)?
+            .with_ship_modes(sc.vessel.motions.mask());
             super::run::simulate(&mut plant, &setup.x0, dt, n, m, opts)
         }
         Method::DormandPrince { .. } => {
@@ -250,7 +251,8 @@ pub fn run_setup<'a>(
                 setup.hoist,
                 controller,
             )
-            .map_err(err)?;
+            .map_err(err)?
+            .with_ship_modes(sc.vessel.motions.mask());
             super::run::simulate(&mut plant, &setup.x0, dt, n, m, opts)
         }
     }
