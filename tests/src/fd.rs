@@ -18,12 +18,16 @@
 //! coordinates (0.05 rad; trigonometric factors have `w <= 2` per rad) the truncation is below
 //! `4e-12` of the derivative's scale and the round-off about `8 eps |L| / 0.05 = 3.5e-14 |L|`
 //! per rad. In time the differenced momenta run along `q + q' t + q'' t^2 / 2` with `|q''|` up
-//! to 5 rad/s^2, which makes their high derivatives large; the time step (0.007 s) was chosen by
-//! measuring the worst error over 3000 random states of the held crane against the closed-form
-//! spherical pendulum, relative to the tolerance of
-//! [`crate::crane::Crane::residual_tolerance`]: 0.49 at 0.02 s (truncation, shrinking as
-//! `h^6`), 0.0075 at 0.01 s, 0.0039 at 0.007 s, 0.0065 at 0.005 s (round-off, growing as
-//! `1/h`). The tolerance is therefore about 250 times the worst error observed.
+//! to 5 rad/s^2, the ship's angles and the rope length on their own quadratic paths, which
+//! makes their high derivatives large; the time step (0.007 s) was chosen by measuring the
+//! worst error over 3000 random states against closed forms, relative to the tolerance of
+//! [`crate::crane::Crane::residual_tolerance`]. For the held crane against the spherical
+//! pendulum (the paper's three motions): 0.49 at 0.02 s (truncation, shrinking as `h^6`),
+//! 0.011 at 0.01 s, 0.0030 at 0.007 s, 0.0046 at 0.005 s (round-off, growing as `1/h`). For
+//! the free trolley against d'Alembert's form on a ship that surges, sways, heaves and yaws
+//! (yaw rates to 0.5 rad/s, any heading), the rope hoisted at up to 2 m/s and 2 m/s^2 and
+//! the sway damped: 0.29 at 0.02 s, 0.012 at 0.01 s, 0.0076 at 0.007 s, 0.013 at 0.005 s.
+//! The tolerance is therefore about 130 times the worst error observed.
 //!
 //! For a function that is a polynomial of degree two in its argument (the kinetic energy in
 //! the velocities), a single central difference is exact whatever the step, and only the

@@ -28,4 +28,4 @@ pub mod kinematics;
 pub mod ship;
 
 pub use crane::{Crane, Link, Trolley};
-pub use kinematics::ShipState;
+pub use kinematics::{Hoist, Prescribed, ShipState};

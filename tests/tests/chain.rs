@@ -3,7 +3,7 @@
 
 use derive::{Expr, eval};
 use harbor_tests::crane::{Crane, Link};
-use harbor_tests::kinematics::ShipState;
+use harbor_tests::kinematics::{Prescribed, ShipState};
 use nalgebra::DVector;
 use proptest::prelude::*;
 
@@ -75,17 +75,12 @@ fn case(k: usize) -> impl Strategy<Value = Case> {
 
 fn check(k: usize, d: &Derived, c: &Case) -> Result<(), TestCaseError> {
     let [m_t, m_p, h, l, x, g] = c.params;
-    let s = ShipState {
-        z: c.ship[0],
-        z_d: c.ship[1],
-        z_dd: c.ship[2],
-        phi: c.ship[3],
-        phi_d: c.ship[4],
-        phi_dd: c.ship[5],
-        psi: c.ship[6],
-        psi_d: c.ship[7],
-        psi_dd: c.ship[8],
-    };
+    let s: Prescribed = ShipState::paper(
+        (c.ship[0], c.ship[1], c.ship[2]),
+        (c.ship[3], c.ship[4], c.ship[5]),
+        (c.ship[6], c.ship[7], c.ship[8]),
+    )
+    .into();
     let value = |e: Expr| -> Option<f64> {
         let sym = e.as_symbol()?;
         let named = match (sym.kind, &*sym.name, sym.order) {

@@ -16,7 +16,7 @@ use crane::Prescribed as ShipMotion;
 use harbor_eom::{crane, crane_held};
 use harbor_tests::integrate::Tableau;
 use harbor_tests::ship::SineShip;
-use harbor_tests::{Crane, ShipState};
+use harbor_tests::{Crane, Prescribed, ShipState};
 use nalgebra::{DVector, Vector2, Vector3};
 use support::*;
 
@@ -81,7 +81,7 @@ fn swing() -> DVector<f64> {
 fn calm_drift(tab: &Tableau, dt: f64, seconds: f64, accel: Accel) -> f64 {
     let p = crane::Params::default();
     let o = oracle(&p);
-    let still = ShipState::default();
+    let still: Prescribed = ShipState::default().into();
     let energy = |y: &DVector<f64>| {
         let (q, qd) = split3(y);
         o.kinetic_energy(&dv3(&q), &dv3(&qd), &still) + o.potential_energy(&dv3(&q), &still)
@@ -124,7 +124,7 @@ fn held_calm_water_energy_is_conserved() {
         ..crane_held::Params::default()
     };
     let o = held_oracle(&p);
-    let still = ShipState::default();
+    let still: Prescribed = ShipState::default().into();
     let energy = |y: &DVector<f64>| {
         let (q, qd) = (y.rows(0, 2).into_owned(), y.rows(2, 2).into_owned());
         o.kinetic_energy(&q, &qd, &still) + o.potential_energy(&q, &still)
@@ -219,12 +219,12 @@ fn balance_error(accel: Accel, seconds: f64) -> f64 {
     };
     let power = |t: f64, y: &DVector<f64>| {
         let (q, qd) = split3(y);
-        let explicit = o.lagrangian_explicit_rate(&dv3(&q), &dv3(&qd), &sea.at(t));
+        let explicit = o.lagrangian_explicit_rate(&dv3(&q), &dv3(&qd), &sea.at(t).into());
         (-explicit, force(t).f_y * qd[0])
     };
     let h = |t: f64, y: &DVector<f64>| {
         let (q, qd) = split3(y);
-        o.energy_function(&dv3(&q), &dv3(&qd), &sea.at(t))
+        o.energy_function(&dv3(&q), &dv3(&qd), &sea.at(t).into())
     };
     let mut y0 = swing();
     y0 = y0.push(0.0).push(0.0);

@@ -5,25 +5,22 @@
 
 pub use crane::Prescribed as ShipMotion;
 use harbor_eom::{crane, crane_held};
-use harbor_tests::{Crane, ShipState};
+use harbor_tests::{Crane, Prescribed, ShipState};
 use nalgebra::{DVector, Vector2, Vector3};
 use proptest::prelude::*;
 
 /// The bound on the sway angles of the random states.
 pub const DEG80: f64 = 80.0 * std::f64::consts::PI / 180.0;
 
-pub fn ship_state(s: &ShipMotion) -> ShipState {
-    ShipState {
-        z: s.z,
-        z_d: s.z_d,
-        z_dd: s.z_dd,
-        phi: s.phi,
-        phi_d: s.phi_d,
-        phi_dd: s.phi_dd,
-        psi: s.psi,
-        psi_d: s.psi_d,
-        psi_dd: s.psi_dd,
-    }
+/// The paper's ship motion of `crane` and `crane_held`, in the oracle's terms (surge, sway
+/// and yaw zero, the rope the crane's own).
+pub fn ship_state(s: &ShipMotion) -> Prescribed {
+    ShipState::paper(
+        (s.z, s.z_d, s.z_dd),
+        (s.phi, s.phi_d, s.phi_dd),
+        (s.psi, s.psi_d, s.psi_dd),
+    )
+    .into()
 }
 
 pub fn ship_motion(s: &ShipState) -> ShipMotion {
