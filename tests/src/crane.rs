@@ -27,7 +27,7 @@
 //! * `d/dt` is the derivative in `tau` of those momenta along the path
 //!   `q + q' tau + q'' tau^2 / 2`, `q' + q'' tau`, with the ship and the rope length on their
 //!   own quadratic paths ([`Prescribed::advanced`]): Richardson-extrapolated with
-//!   [`TIME_STEP`].
+//!   [`TIME_STEP`], shrunk for large accelerations ([`time_step`]).
 //! * `dL/dq_i`: Richardson-extrapolated with [`COORDINATE_STEP`].
 //! * `Q_i`, the generalized force ([`Crane::generalized_forces`]): the virtual work of the
 //!   trolley force, `f_y e_boom . dp_T/dq_i` (a central difference of the trolley position,
@@ -48,14 +48,38 @@ use crate::kinematics::{Hoist, ShipState};
 
 /// Step in the velocities (m/s or rad/s) for `dT/dq'` and `dD/dq'`; exact for quadratic forms.
 pub const VELOCITY_STEP: f64 = 1.0;
-/// Step in time (s) for `d/dt` of the momenta, Richardson over `h, h/2, h/4`.
+/// Step in time (s) for `d/dt` of the momenta, Richardson over `h, h/2, h/4`, for
+/// accelerations up to [`VALIDATED_ACCELERATION`]; see [`time_step`] beyond.
 pub const TIME_STEP: f64 = 0.007;
+/// The largest coordinate or ship-angle acceleration (rad/s^2, or m/s^2 for `y`) at which
+/// [`TIME_STEP`] was validated against closed forms.
+pub const VALIDATED_ACCELERATION: f64 = 5.0;
+
+/// The time step for the momenta along the path `q + q' t + q'' t^2 / 2` with the ship's
+/// angles on theirs: [`TIME_STEP`] while every acceleration `a` is within
+/// [`VALIDATED_ACCELERATION`], else shrunk by `sqrt(VALIDATED_ACCELERATION / a)`. The path's
+/// angles change by `a t^2 / 2`, so its high derivatives grow like `sqrt(a)` per unit of
+/// time, and the shrunk step keeps `sqrt(a) h`, hence the relative truncation error of the
+/// validated range (a test checks closed forms at accelerations to 2000 rad/s^2). The
+/// round-off grows by the same factor, relative to momenta whose rates grow as `a`.
+pub fn time_step(q_dd: &DVector<f64>, s: &Prescribed) -> f64 {
+    let ship = &s.ship;
+    let a = [ship.phi_dd, ship.psi_dd, ship.chi_dd]
+        .iter()
+        .chain(q_dd.iter())
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    if a > VALIDATED_ACCELERATION {
+        TIME_STEP * (VALIDATED_ACCELERATION / a).sqrt()
+    } else {
+        TIME_STEP
+    }
+}
 /// Step in the coordinates (rad, or m for `y`) for `dL/dq`, Richardson over `h, h/2, h/4`.
 pub const COORDINATE_STEP: f64 = 0.05;
 
 /// Relative part of the tolerance: a term of the equations larger than this fraction of the
 /// row's terms is detected. The oracle's own error, measured against closed forms, stays
-/// below 1/130 of the whole tolerance (see [`crate::fd`]).
+/// below 1/60 of the whole tolerance (see [`crate::fd`]).
 pub const RELATIVE_TOLERANCE: f64 = 1e-9;
 /// Round-off part of the tolerance, per unit of `|T| + |U|` (per rad or m): the model gives
 /// `8 eps / h_min ~ 1.4e-13` (`h_min = 0.0125`); this is that times 70.
@@ -252,7 +276,8 @@ impl Crane {
                 qe[i] += e;
                 self.positions(&qe, s)[0]
             };
-            let e = COORDINATE_STEP;
+            // a unit step: exact for the linear dependence, least round-off
+            let e = 1.0;
             let work = force.dot(&((trolley(e) - trolley(-e)) / (2.0 * e)));
             let dissipative = fd::central(
                 |e| {
@@ -294,7 +319,7 @@ impl Crane {
                 let qt_d = q_d + q_dd * tau;
                 self.momenta(&qt, &qt_d, &s.advanced(tau))
             },
-            TIME_STEP,
+            time_step(q_dd, s),
         )
     }
 
@@ -983,6 +1008,48 @@ mod tests {
                 let f = c.generalized_forces(&q, &qd, &s, f_y);
                 let tol = c.residual_tolerance(&q, &qd, &qdd, &s, &f);
                 assert_within("d'Alembert", &got, &want, &tol);
+            },
+        );
+    }
+
+    #[test]
+    fn dalemberts_form_at_large_accelerations() {
+        // beyond the validated range of TIME_STEP: accelerations to 2000 rad/s^2 (a trolley
+        // force of 200 kN on a light trolley with the rope near the horizontal gives such);
+        // the shrunk time step keeps the error ratio of the validated range
+        let strategy = (
+            crane_strategy(),
+            state_strategy(),
+            prop::collection::vec(-2000.0..2000.0f64, 3),
+            (level_ship_strategy(), hoist_strategy()),
+            (0.0..1e6f64, -2e5..2e5f64),
+        );
+        closed_form(
+            "d'Alembert, accelerations to 2000",
+            300,
+            strategy,
+            |(c, (q, qd, _), qdd, (ship, hoist), (b, f_y))| {
+                let qdd = DVector::from_vec(qdd);
+                let c = c.with_damping(b);
+                let s = Prescribed::hoisting(ship, hoist);
+                assert!(time_step(&qdd, &s) < TIME_STEP || qdd.amax() <= VALIDATED_ACCELERATION);
+                let want = dalembert(
+                    c.m_t,
+                    c.links[0].mass,
+                    c.x,
+                    c.g,
+                    b,
+                    &q,
+                    &qd,
+                    &qdd,
+                    &ship,
+                    &hoist,
+                    f_y,
+                );
+                let got = c.residual(&q, &qd, &qdd, &s, f_y);
+                let f = c.generalized_forces(&q, &qd, &s, f_y);
+                let tol = c.residual_tolerance(&q, &qd, &qdd, &s, &f);
+                assert_within("d'Alembert, large accelerations", &got, &want, &tol);
             },
         );
     }

@@ -27,7 +27,12 @@
 //! the free trolley against d'Alembert's form on a ship that surges, sways, heaves and yaws
 //! (yaw rates to 0.5 rad/s, any heading), the rope hoisted at up to 2 m/s and 2 m/s^2 and
 //! the sway damped: 0.29 at 0.02 s, 0.012 at 0.01 s, 0.0076 at 0.007 s, 0.013 at 0.005 s.
-//! The tolerance is therefore about 130 times the worst error observed.
+//! Over 3000 cases of each of the oracle's closed forms at 0.007 s the worst ratios are
+//! 0.0030 (spherical pendulum), 0.0034 (double pendulum), 0.0037 (pendulum of varying
+//! length), 0.0080 (translation as tilted gravity), 0.011 (yaw at constant rate), 0.0056
+//! (d'Alembert's form) and 0.016 (d'Alembert's form at accelerations to 2000 rad/s^2, with
+//! the step shrunk as [`crate::crane::time_step`] says). The tolerance is therefore 60 to
+//! 300 times the worst error observed.
 //!
 //! For a function that is a polynomial of degree two in its argument (the kinetic energy in
 //! the velocities), a single central difference is exact whatever the step, and only the

@@ -214,3 +214,197 @@ pub fn error_ratio(a: &DVector<f64>, b: &DVector<f64>, tol: &DVector<f64>) -> f6
         .map(|i| (a[i] - b[i]).abs() / tol[i])
         .fold(0.0, f64::max)
 }
+
+// ---------------------------------------------------------------------------------------
+// crane6: the ship in six motions, the rope hoisted, the sway damped.
+
+use harbor_eom::crane6;
+use harbor_tests::Hoist;
+
+/// crane6's prescribed motion in the oracle's terms: the six motions and the hoist.
+pub fn prescribed6(s: &crane6::Prescribed) -> Prescribed {
+    Prescribed::hoisting(
+        ShipState::default().with_channels([
+            (s.x_s, s.x_s_d, s.x_s_dd),
+            (s.y_s, s.y_s_d, s.y_s_dd),
+            (s.z, s.z_d, s.z_dd),
+            (s.phi, s.phi_d, s.phi_dd),
+            (s.psi, s.psi_d, s.psi_dd),
+            (s.chi, s.chi_d, s.chi_dd),
+        ]),
+        Hoist {
+            l: s.l,
+            l_d: s.l_d,
+            l_dd: s.l_dd,
+        },
+    )
+}
+
+/// The oracle's prescribed motion in crane6's type (a hoist is required: crane6's rope
+/// length is prescribed).
+pub fn motion6(s: &Prescribed) -> crane6::Prescribed {
+    let [x, y, z, phi, psi, chi] = s.ship.channels();
+    let hoist = s.hoist.expect("crane6 prescribes the rope length");
+    crane6::Prescribed {
+        x_s: x.0,
+        x_s_d: x.1,
+        x_s_dd: x.2,
+        y_s: y.0,
+        y_s_d: y.1,
+        y_s_dd: y.2,
+        z: z.0,
+        z_d: z.1,
+        z_dd: z.2,
+        phi: phi.0,
+        phi_d: phi.1,
+        phi_dd: phi.2,
+        psi: psi.0,
+        psi_d: psi.1,
+        psi_dd: psi.2,
+        chi: chi.0,
+        chi_d: chi.1,
+        chi_dd: chi.2,
+        l: hoist.l,
+        l_d: hoist.l_d,
+        l_dd: hoist.l_dd,
+    }
+}
+
+/// The oracle of crane6 with parameters `p`: the free trolley, damped by `b`, its rope
+/// length given by the hoist of each [`Prescribed`] (the nominal length here only sets the
+/// proportions of a single link: all of it).
+pub fn oracle6(p: &crane6::Params) -> Crane {
+    Crane::free(p.m_t, p.m_p, p.h, 1.0, p.x, p.g).with_damping(p.b)
+}
+
+/// crane6's parameters without `b`, as [`params`] draws them.
+pub fn params6(b: f64) -> impl Strategy<Value = crane6::Params> {
+    params().prop_map(move |p| crane6::Params {
+        m_t: p.m_t,
+        m_p: p.m_p,
+        h: p.h,
+        x: p.x,
+        g: p.g,
+        b,
+    })
+}
+
+fn channel(x: f64, v: f64, a: f64) -> impl Strategy<Value = (f64, f64, f64)> {
+    (-x..x, -v..v, -a..a)
+}
+
+/// Six motions and a hoist: surge and sway within 10 m, 2 m/s, 3 m/s^2; heave, roll and
+/// pitch as [`ship`]; any heading, yaw rates and accelerations like roll's; the rope 1 to
+/// 25 m long, paid out or hauled in at up to 2 m/s and 2 m/s^2.
+pub fn prescribed6_strategy() -> impl Strategy<Value = crane6::Prescribed> {
+    (
+        (
+            channel(10.0, 2.0, 3.0),
+            channel(10.0, 2.0, 3.0),
+            channel(3.0, 2.0, 3.0),
+        ),
+        (
+            channel(0.6, 0.5, 0.8),
+            channel(0.6, 0.5, 0.8),
+            (
+                -std::f64::consts::PI..std::f64::consts::PI,
+                -0.5..0.5f64,
+                -0.8..0.8f64,
+            ),
+        ),
+        (1.0..25.0f64, -2.0..2.0f64, -2.0..2.0f64),
+    )
+        .prop_map(|((x, y, z), (phi, psi, chi), l)| {
+            motion6(&Prescribed::hoisting(
+                ShipState::default().with_channels([x, y, z, phi, psi, chi]),
+                Hoist {
+                    l: l.0,
+                    l_d: l.1,
+                    l_dd: l.2,
+                },
+            ))
+        })
+}
+
+/// The same pose and rope length, nothing moving (the ship still, the hoist stopped).
+pub fn still6(s: &crane6::Prescribed) -> crane6::Prescribed {
+    crane6::Prescribed {
+        x_s: s.x_s,
+        y_s: s.y_s,
+        z: s.z,
+        phi: s.phi,
+        psi: s.psi,
+        chi: s.chi,
+        l: s.l,
+        ..crane6::Prescribed::default()
+    }
+}
+
+/// `b = 2 zeta m_p l^2 sqrt(g / l)`: the damping that gives the small-angle pendulum of
+/// length `l` the damping ratio `zeta`.
+pub fn damping_for(zeta: f64, m_p: f64, l: f64, g: f64) -> f64 {
+    2.0 * zeta * m_p * l * l * (g / l).sqrt()
+}
+
+/// A random case of crane6.
+#[derive(Clone, Debug)]
+pub struct Case6 {
+    pub p: crane6::Params,
+    pub q: Vector3<f64>,
+    pub q_d: Vector3<f64>,
+    pub q_dd: Vector3<f64>,
+    pub s: crane6::Prescribed,
+    pub u: crane6::Inputs,
+}
+
+/// Parameters as [`params`], the damping ratio of the sway 0 to 1 (`b` from
+/// [`damping_for`] at the case's rope length), states as [`state3`], the prescribed motion
+/// of [`prescribed6_strategy`], `f_y` within 200 kN.
+pub fn case6() -> impl Strategy<Value = Case6> {
+    (
+        params6(0.0),
+        0.0..1.0f64,
+        state3(),
+        prescribed6_strategy(),
+        -2e5..2e5f64,
+    )
+        .prop_map(|(p, zeta, (q, q_d, q_dd), s, f_y)| Case6 {
+            p: crane6::Params {
+                b: damping_for(zeta, p.m_p, s.l, p.g),
+                ..p
+            },
+            q,
+            q_d,
+            q_dd,
+            s,
+            u: crane6::Inputs { f_y },
+        })
+}
+
+impl Case6 {
+    /// The generated `M q'' + c - f`, f with the damping.
+    pub fn generated_residual(&self) -> Vector3<f64> {
+        let (p, q, qd, s) = (&self.p, &self.q, &self.q_d, &self.s);
+        crane6::mass_matrix(p, q, s) * self.q_dd + crane6::bias(p, q, qd, s)
+            - crane6::generalized_forces(p, qd, &self.u)
+    }
+
+    /// The oracle's `d/dt dL/dq' - dL/dq - Q` (its own `Q`: the virtual work of `f_y` and
+    /// `-dD/dq'` of its own `D`) and the per-row tolerance.
+    pub fn oracle_residual(&self, oracle: &Crane) -> (DVector<f64>, DVector<f64>) {
+        self.oracle_residual_at(oracle, &prescribed6(&self.s))
+    }
+
+    /// [`Case6::oracle_residual`] with the oracle's prescribed motion given.
+    pub fn oracle_residual_at(
+        &self,
+        oracle: &Crane,
+        s: &Prescribed,
+    ) -> (DVector<f64>, DVector<f64>) {
+        let (q, qd, qdd) = (dv3(&self.q), dv3(&self.q_d), dv3(&self.q_dd));
+        let f = oracle.generalized_forces(&q, &qd, s, self.u.f_y);
+        let r = oracle.euler_lagrange(&q, &qd, &qdd, s) - &f;
+        let tol = oracle.residual_tolerance(&q, &qd, &qdd, s, &f);
+        (r, tol)
+    }
+}
