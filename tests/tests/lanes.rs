@@ -2,13 +2,13 @@
 //!
 //! On x86-64 with AVX2 every generated function runs its sines and cosines four at a time;
 //! with `HARBOR_EOM_BASELINE` set, or without AVX2, two at a time. The test computes every
-//! public function of both models over the same cases in this process and again in a
+//! public function of the three models over the same cases in this process and again in a
 //! child process of this test binary started with `HARBOR_EOM_BASELINE=1`, and compares
 //! the results bit for bit, function by function.
 
 mod support;
 
-use harbor_eom::{crane, crane_held};
+use harbor_eom::{Jacobians, crane, crane_held, crane6};
 use proptest::strategy::{Strategy, ValueTree};
 use proptest::test_runner::TestRunner;
 use std::collections::BTreeMap;
@@ -44,6 +44,7 @@ fn digests() -> BTreeMap<&'static str, u64> {
     let mut runner = TestRunner::deterministic();
     let free = case();
     let held = (held_params(), state2(), ship());
+    let six = case6();
     for _ in 0..CASES {
         let c = free.new_tree(&mut runner).expect("case").current();
         let (p, q, qd, s, u) = (&c.p, &c.q, &c.q_d, &c.s, &c.u);
@@ -82,6 +83,10 @@ fn digests() -> BTreeMap<&'static str, u64> {
         );
         let a = crane::accelerations(p, q, qd, s, u).expect("regular case");
         add("crane::accelerations", a.iter().copied().collect());
+        add(
+            "crane::jacobians",
+            jacobian_values(&crane::jacobians(p, q, qd, s, u)),
+        );
 
         let (p, (q, qd, _), s) = held.new_tree(&mut runner).expect("held case").current();
         let s = held_s(&s);
@@ -105,8 +110,64 @@ fn digests() -> BTreeMap<&'static str, u64> {
         );
         let a = crane_held::accelerations(p, q, qd, s).expect("regular case");
         add("crane_held::accelerations", a.iter().copied().collect());
+        add(
+            "crane_held::jacobians",
+            jacobian_values(&crane_held::jacobians(p, q, qd, s)),
+        );
+
+        let c = six.new_tree(&mut runner).expect("crane6 case").current();
+        let (p, q, qd, s, u) = (&c.p, &c.q, &c.q_d, &c.s, &c.u);
+        add(
+            "crane6::mass_matrix",
+            crane6::mass_matrix(p, q, s).iter().copied().collect(),
+        );
+        add(
+            "crane6::bias",
+            crane6::bias(p, q, qd, s).iter().copied().collect(),
+        );
+        add(
+            "crane6::coriolis",
+            crane6::coriolis(p, q, qd, s).iter().copied().collect(),
+        );
+        add(
+            "crane6::gravity",
+            crane6::gravity(p, q, s).iter().copied().collect(),
+        );
+        add(
+            "crane6::excitation",
+            crane6::excitation(p, q, qd, s).iter().copied().collect(),
+        );
+        let (m, b) = crane6::mass_matrix_and_bias(p, q, qd, s);
+        add(
+            "crane6::mass_matrix_and_bias",
+            m.iter().chain(b.iter()).copied().collect(),
+        );
+        add(
+            "crane6::kinetic_energy",
+            vec![crane6::kinetic_energy(p, q, qd, s)],
+        );
+        add(
+            "crane6::potential_energy",
+            vec![crane6::potential_energy(p, q, s)],
+        );
+        let a = crane6::accelerations(p, q, qd, s, u).expect("regular case");
+        add("crane6::accelerations", a.iter().copied().collect());
+        add(
+            "crane6::jacobians",
+            jacobian_values(&crane6::jacobians(p, q, qd, s, u)),
+        );
     }
     d.into_iter().map(|(k, v)| (k, v.0)).collect()
+}
+
+/// Every number of a [`Jacobians`], in a fixed order.
+fn jacobian_values(j: &Jacobians) -> Vec<f64> {
+    let mut v: Vec<f64> = j.m.iter().chain(j.c_minus_f.iter()).copied().collect();
+    v.extend(j.q.iter().chain(j.q_d.iter()).chain(j.u.iter()));
+    for m in j.s.iter().chain(&j.m_q).chain(&j.m_s) {
+        v.extend(m.iter());
+    }
+    v
 }
 
 #[test]
