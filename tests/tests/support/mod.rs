@@ -197,11 +197,12 @@ impl Case {
             - crane::generalized_forces(&self.u)
     }
 
-    /// The oracle's `d/dt dL/dq' - dL/dq - f` and its per-row tolerance.
+    /// The oracle's `d/dt dL/dq' - dL/dq - Q` (its own `Q`: the virtual work of `f_y`) and
+    /// its per-row tolerance.
     pub fn oracle_residual(&self, oracle: &Crane) -> (DVector<f64>, DVector<f64>) {
         let (q, qd, qdd) = (dv3(&self.q), dv3(&self.q_d), dv3(&self.q_dd));
         let s = ship_state(&self.s);
-        let f = dv3(&crane::generalized_forces(&self.u));
+        let f = oracle.generalized_forces(&q, &qd, &s, self.u.f_y);
         let r = oracle.euler_lagrange(&q, &qd, &qdd, &s) - &f;
         let tol = oracle.residual_tolerance(&q, &qd, &qdd, &s, &f);
         (r, tol)
