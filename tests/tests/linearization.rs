@@ -577,8 +577,14 @@ fn corrupted_jacobians_are_detected() {
 //   force -(m_t + m_p) g phi in place of f_y: y'' = -(m_t + m_p) g phi / m_t,
 //   th'' = (m_t + m_p) g phi / (m_t l).
 
-/// Compares `got` with `want` to `tol` relative to `scale`.
+thread_local! {
+    /// The worst `|linearization - closed form| / scale` of the equilibrium test.
+    static WORST_CLOSED: Cell<f64> = const { Cell::new(0.0) };
+}
+
+/// Compares `got` with `want` to `1e-12` of `scale`.
 fn close(what: &str, got: f64, want: f64, scale: f64) {
+    WORST_CLOSED.with(|w| w.set(w.get().max((got - want).abs() / scale)));
     assert!(
         (got - want).abs() <= 1e-12 * scale,
         "{what}: linearization {got}, closed form {want}"
@@ -761,6 +767,10 @@ fn equilibrium_matches_the_closed_forms() {
             Ok(())
         })
         .unwrap_or_else(|e| panic!("{e}"));
+    println!(
+        "still equilibrium, 200 random cranes, 41 entries each: worst |linearization - closed form| / scale = {:.1e}",
+        WORST_CLOSED.with(|w| w.get())
+    );
 }
 
 // ---------------------------------------------------------------------------------------
