@@ -946,7 +946,10 @@ fn defaults() -> Vec<(Box<dyn Model>, Point)> {
 
 #[test]
 fn every_model_is_found_by_name() {
-    assert_eq!(harbor_eom::MODELS, ["crane", "crane_held", "crane6"]);
+    assert_eq!(
+        harbor_eom::MODELS,
+        ["crane", "crane_held", "crane6", "crane_gantry"]
+    );
     for name in harbor_eom::MODELS {
         let mut m = harbor_eom::model(name).unwrap_or_else(|| panic!("{name} not found"));
         assert_eq!(m.name(), name);
@@ -1176,12 +1179,9 @@ fn non_finite_slots_are_typed_errors() {
 /// held, given y' = 1 m/s: the linearization's q'' = (-0.24240, -0.12491) against
 /// `accelerations_held`'s (-0.23746, -0.11984), and E1[delta''][phi'] = 0.0253 against 0.0507
 /// at y' = 0.
-/// The fix belongs in the emitted runtime (`generated/src/common.rs`, from the generator):
-/// zero the held rates before `jacobians`, as `accelerations_held` does.
+/// (The emitted runtime zeroes the held rates before `jacobians`, as `accelerations_held`
+/// does; this test found that it did not.)
 #[test]
-#[ignore = "Model::linearization(held) uses the held coordinate's rate (the emitted runtime's \
-            default method does not zero it as accelerations_held does); reported, not fixed \
-            here (generated/ is emitted)"]
 fn held_linearization_ignores_the_held_rate() {
     run("held rate ignored", 300, case(), |c| {
         let held = [true, false, false];

@@ -2,8 +2,8 @@
 //! its operating point, the vessel, and the linear model they give.
 
 use harbor::config::{RaoSource, Scenario, TrolleyMode};
-use harbor::linear::{LinearError, LinearModel};
 use harbor::limits;
+use harbor::linear::{LinearError, LinearModel};
 use harbor::ship::{RaoSource as _, Vessel};
 use harbor::sim::{linearize, scenario};
 use num_complex::Complex64;
@@ -23,7 +23,12 @@ pub struct CraneArgs {
     #[arg(long, value_name = "MODE")]
     pub trolley: Option<TrolleyMode>,
     /// Sway damping ratio zeta, b = 2 zeta m_p l^2 sqrt(g / l).
-    #[arg(long, value_name = "ZETA", default_value_t = 0.02, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "ZETA",
+        default_value_t = 0.02,
+        allow_negative_numbers = true
+    )]
     pub damping: f64,
     /// WAMIT `.4` RAO file instead of the built-in vessel.
     #[arg(long, value_name = "FILE", conflicts_with = "wamit")]
@@ -95,7 +100,10 @@ pub fn duration(d: f64) -> Result<f64, String> {
 pub fn key(name: &str, unit: &str) -> (String, f64) {
     if unit.starts_with("rad") {
         (
-            format!("{name}_{}", unit.replacen("rad", "deg", 1).replace('/', "_per_")),
+            format!(
+                "{name}_{}",
+                unit.replacen("rad", "deg", 1).replace('/', "_per_")
+            ),
             180.0 / std::f64::consts::PI,
         )
     } else {

@@ -37,7 +37,12 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = StatisticName::Mpm)]
     pub statistic: StatisticName,
     /// Duration (s) of the most probable maximum.
-    #[arg(long, value_name = "S", default_value_t = 10_800.0, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 10_800.0,
+        allow_negative_numbers = true
+    )]
     pub duration: f64,
     /// Heading increment (deg); must divide 360.
     #[arg(long, value_name = "DEG", default_value_t = 5.0)]
@@ -51,9 +56,9 @@ pub struct Args {
 pub fn parse_limits(text: &str) -> Result<Vec<Limit>, String> {
     let mut out = Vec::new();
     for part in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
-        let (name, value) = part
-            .split_once('=')
-            .ok_or_else(|| format!("--limit {part:?}: expected NAME=VALUE with a unit, e.g. theta=1deg"))?;
+        let (name, value) = part.split_once('=').ok_or_else(|| {
+            format!("--limit {part:?}: expected NAME=VALUE with a unit, e.g. theta=1deg")
+        })?;
         let value = value.trim();
         let (number, unit) = value
             .find(|c: char| c.is_ascii_alphabetic())
@@ -69,7 +74,11 @@ pub fn parse_limits(text: &str) -> Result<Vec<Limit>, String> {
             "deg" => Limit::degrees(name.trim(), v),
             "rad" | "m" => Limit::new(name.trim(), v),
             "" => return Err(format!("--limit {part:?}: give a unit (deg, rad or m)")),
-            other => return Err(format!("--limit {part:?}: unknown unit {other:?} (deg, rad, m)")),
+            other => {
+                return Err(format!(
+                    "--limit {part:?}: unknown unit {other:?} (deg, rad, m)"
+                ));
+            }
         };
         out.push(limit);
     }
@@ -138,7 +147,11 @@ mod tests {
         assert!((l[0].max - 1f64.to_radians()).abs() < 1e-15);
         assert_eq!(l[1].max, 0.5);
         assert!(parse_limits("theta=1").unwrap_err().contains("unit"));
-        assert!(parse_limits("theta=-1deg").unwrap_err().contains("positive"));
+        assert!(
+            parse_limits("theta=-1deg")
+                .unwrap_err()
+                .contains("positive")
+        );
         assert!(parse_limits("theta").unwrap_err().contains("NAME=VALUE"));
         assert!(parse_limits("theta=1km").unwrap_err().contains("km"));
     }

@@ -20,19 +20,39 @@ pub struct Args {
     #[command(flatten)]
     pub crane: CraneArgs,
     /// Direction the waves travel, chi (deg): 180 heading, 45 quartering, 90 beam sea.
-    #[arg(long, value_name = "DEG", default_value_t = 180.0, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "DEG",
+        default_value_t = 180.0,
+        allow_negative_numbers = true
+    )]
     pub heading: f64,
     /// Significant wave height H_1/3 (m).
-    #[arg(long, value_name = "H", default_value_t = 0.88, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "H",
+        default_value_t = 0.88,
+        allow_negative_numbers = true
+    )]
     pub hs: f64,
     /// Modal (peak) period Tp (s) of the ITTC spectrum [default: 7.5 unless --t1].
-    #[arg(long, value_name = "T", conflicts_with = "t1", allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "T",
+        conflicts_with = "t1",
+        allow_negative_numbers = true
+    )]
     pub tp: Option<f64>,
     /// Mean period T1 (s) of the ITTC spectrum, eq. (3), instead of Tp.
     #[arg(long, value_name = "T", allow_negative_numbers = true)]
     pub t1: Option<f64>,
     /// Duration (s) of the most probable maximum.
-    #[arg(long, value_name = "S", default_value_t = 10_800.0, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 10_800.0,
+        allow_negative_numbers = true
+    )]
     pub duration: f64,
     /// Directory for the response RAOs and spectra (CSV and figures).
     #[arg(long, value_name = "DIR")]
@@ -117,7 +137,11 @@ fn write_files(
         .map(|c| key(&c.name, &c.unit))
         .collect();
     for (k, _) in &keys {
-        let _ = write!(csv, ",{k}_per_m,phase_{}_deg", k.split('_').next().unwrap_or(k));
+        let _ = write!(
+            csv,
+            ",{k}_per_m,phase_{}_deg",
+            k.split('_').next().unwrap_or(k)
+        );
         let _ = write!(spec_csv, ",{k}2_s");
     }
     csv.push('\n');

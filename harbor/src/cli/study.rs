@@ -7,8 +7,8 @@
 //!   year of North Atlantic weather.
 
 use harbor::config::{Scenario, ShipMotions, TrolleyMode};
-use harbor::linear::{Limit, ScatterDiagram};
 use harbor::limits;
+use harbor::linear::{Limit, ScatterDiagram};
 use harbor::sim::study::{self, Config};
 use harbor::sim::{output, scenario};
 use std::fmt::Write as _;
@@ -151,7 +151,9 @@ fn robustness_md(results: &[study::ConfigResult], seeds: &[u64], components: usi
          {components} wave components, RK4 at 0.01 s, seeds 1 to {}; `harbor study robustness`.\n\n",
         seeds.len()
     );
-    s.push_str("Verdicts (seeds where the observation holds):\n\n| ship motions | duration | zeta |");
+    s.push_str(
+        "Verdicts (seeds where the observation holds):\n\n| ship motions | duration | zeta |",
+    );
     for o in &results[0].observations {
         let _ = write!(s, " {} |", o.id);
     }
@@ -270,7 +272,11 @@ fn headings_md(cases: &[study::HeadingCase]) -> String {
          deg (most probable maximum over 3 h); `harbor study headings`.\n\n| heading (deg) |",
     );
     for c in cases {
-        let _ = write!(s, " {}: sigma theta / delta (deg), operability (%) |", c.label);
+        let _ = write!(
+            s,
+            " {}: sigma theta / delta (deg), operability (%) |",
+            c.label
+        );
     }
     s.push_str("\n|---|");
     for _ in cases {
@@ -292,7 +298,13 @@ fn headings_md(cases: &[study::HeadingCase]) -> String {
     }
     s.push_str("\n| case | calmest heading at sea state 3 | most operable heading over a year |\n|---|---|---|\n");
     for c in cases {
-        let _ = writeln!(s, "| {} | {} deg | {} deg |", c.label, c.calmest(), c.most_operable());
+        let _ = writeln!(
+            s,
+            "| {} | {} deg | {} deg |",
+            c.label,
+            c.calmest(),
+            c.most_operable()
+        );
     }
     s
 }

@@ -7,7 +7,7 @@ use super::linearize::still_linear_model;
 use super::paper::{self, Case, Observation, SEAS};
 use super::run::{Options, RunError};
 use super::scenario;
-use crate::config::{ShipMotions, Scenario, TrolleyMode};
+use crate::config::{Scenario, ShipMotions, TrolleyMode};
 use crate::linear::{
     GridSpec, Limit, OperabilitySpec, ResponseSpec, ScatterDiagram, operability, response,
 };
@@ -158,8 +158,7 @@ pub fn linear_against_time_domain(
             sc.validate().map_err(|e| e.to_string())?;
             let setup = scenario::setup(&sc)?;
             let lm = still_linear_model(&*setup.model, &setup.held, sc.crane.l)?;
-            let spectrum =
-                Spectrum::ittc(hs, sc.sea.mean_period()).map_err(|e| e.to_string())?;
+            let spectrum = Spectrum::ittc(hs, sc.sea.mean_period()).map_err(|e| e.to_string())?;
             let spec = ResponseSpec {
                 spectrum,
                 headings_deg: SEAS.iter().map(|s| s.1).collect(),
@@ -203,7 +202,11 @@ pub fn linear_against_time_domain(
                         sea,
                         heading,
                         coordinate: c.name.clone(),
-                        unit: if scale == 1.0 { c.unit.clone() } else { "deg".into() },
+                        unit: if scale == 1.0 {
+                            c.unit.clone()
+                        } else {
+                            "deg".into()
+                        },
                         spectral: scale * lin.headings[i].stats[j].sigma,
                         time_domain: stds.iter().sum::<f64>() / n,
                         time_range: (
@@ -278,7 +281,8 @@ pub fn headings(
         sc.validate().map_err(|e| e.to_string())?;
         let setup = scenario::setup(&sc)?;
         let lm = still_linear_model(&*setup.model, &setup.held, sc.crane.l)?;
-        let spectrum = Spectrum::ittc(sc.sea.hs, sc.sea.mean_period()).map_err(|e| e.to_string())?;
+        let spectrum =
+            Spectrum::ittc(sc.sea.hs, sc.sea.mean_period()).map_err(|e| e.to_string())?;
         let spec = ResponseSpec {
             spectrum,
             headings_deg: headings.clone(),
