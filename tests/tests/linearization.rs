@@ -976,7 +976,12 @@ fn every_model_is_found_by_name() {
     assert!(harbor_eom::model("crane7").is_none());
     assert!(harbor_eom::model("").is_none());
     let names: Vec<&str> = defaults().iter().map(|(m, _)| m.name()).collect();
-    assert_eq!(names, harbor_eom::MODELS);
+    // The models checked here come first; crane_gantry (four coordinates) is checked in
+    // its own tests.
+    assert_eq!(names[..], harbor_eom::MODELS[..names.len()]);
+    for name in harbor_eom::MODELS {
+        assert_eq!(harbor_eom::model(name).map(|m| m.name()), Some(name));
+    }
 }
 
 /// Every method of the trait called with the slices of `p`, some replaced; `Ok(())` or the
@@ -1129,10 +1134,13 @@ fn non_finite_slots_are_typed_errors() {
                     if !takes(method, what) {
                         continue;
                     }
-                    // accelerations_held does not read the rate of a held coordinate
-                    // ("whatever q_d says for them"), NaN included: see
+                    // accelerations_held and the held linearization do not read the rate of
+                    // a held coordinate ("whatever q_d says for them"), NaN included: see
                     // held_linearization_ignores_the_held_rate
-                    if method == "accelerations_held" && *what == "q_d" && *index == 0 {
+                    if (method == "accelerations_held" || method == "linearization")
+                        && *what == "q_d"
+                        && *index == 0
+                    {
                         assert!(
                             r.is_ok(),
                             "{}::{method} with {name} = {bad}: {r:?}",
