@@ -1,5 +1,6 @@
-//! Micro-benchmark of the emitted sine-and-cosine kernel against `f64::sin_cos`, for the four
-//! angles of the crane (theta, delta, phi, psi), ns per set of four.
+//! Micro-benchmark of the emitted sine-and-cosine kernel against `f64::sin_cos`, for four
+//! angles at once (two sway angles within +-60 deg, two small ones within +-0.2 rad, as the
+//! four angles of the project's `eom` benchmark), ns per set of four.
 //!
 //! `cargo run --release -p derive --example trig -- [--runs R] [--run-ms MS]`
 //!

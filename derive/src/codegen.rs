@@ -33,7 +33,7 @@ pub struct FunctionStats {
 
 /// One generated module: source text and per-function statistics.
 pub struct Module {
-    /// File name stem (`crane` for `crane.rs`).
+    /// File name stem (`pendulum` for `pendulum.rs`).
     pub name: String,
     /// Formatted source, header included.
     pub source: String,
@@ -1567,7 +1567,7 @@ pub fn emit_root(doc: &str, modules: &[&System], header: &str) -> Result<String,
 /// One file of a generated crate: its path relative to the crate's directory and contents.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct GeneratedFile {
-    /// Relative path, `src/crane.rs`.
+    /// Relative path, `src/pendulum.rs`.
     pub path: PathBuf,
     /// Full contents.
     pub contents: String,

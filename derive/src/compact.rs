@@ -2,7 +2,7 @@
 //! of angle sums and differences, and `cos^2 - 1` written as `-sin^2`.
 //!
 //! The normal form is canonical but long: `sin(delta) cos(psi) - cos(delta) sin(psi)` is two
-//! terms where the paper writes `sin(delta - psi)`. [`compact`] pairs such terms greedily, in
+//! terms where a textbook writes `sin(delta - psi)`. [`compact`] pairs such terms greedily, in
 //! a deterministic order, until no pair is left; the value is unchanged.
 
 use std::collections::HashMap;
@@ -207,7 +207,7 @@ mod tests {
     use crate::trig::simplify;
 
     #[test]
-    fn recombines_the_papers_angle_differences() {
+    fn recombines_angle_differences() {
         let d = Expr::parameter("delta");
         let p = Expr::parameter("psi");
         let k = Expr::parameter("k");

@@ -25,7 +25,7 @@ pub enum SymbolKind {
     /// A generalized coordinate q_i(t); its time derivatives are symbols of the same name with
     /// a higher order.
     Coordinate,
-    /// A prescribed function of time (the ship's heave, roll, pitch) and its derivatives.
+    /// A prescribed function of time (the motion of a moving base) and its derivatives.
     Prescribed,
     /// An input: a generalized force or control.
     Input,
@@ -34,7 +34,7 @@ pub enum SymbolKind {
 /// A symbol: a name, its kind and, for functions of time, the order of the time derivative.
 #[derive(Clone, PartialEq, Eq, Hash, Debug)]
 pub struct Symbol {
-    /// The name as the paper writes it in ASCII: `theta`, `m_p`.
+    /// The name in ASCII: `theta`, `m_p`.
     pub name: Rc<str>,
     /// What the symbol stands for.
     pub kind: SymbolKind,
@@ -190,7 +190,7 @@ impl Expr {
         Expr::symbol(name, SymbolKind::Parameter)
     }
 
-    /// An input, such as the trolley force `f_y`.
+    /// An input, such as a drive force `f_y`.
     pub fn input(name: &str) -> Expr {
         Expr::symbol(name, SymbolKind::Input)
     }

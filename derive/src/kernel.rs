@@ -21,7 +21,7 @@
 //!    (x = 45.553093477052, k = 29); checked over every k with exact arithmetic, the reduced
 //!    argument is accurate to 2^-60.2 relative for every double below the bound, i.e. the
 //!    reduction adds less than 0.01 ulp. With `k < 2^18` the products would still be exact,
-//!    but nothing in the crane's state comes near 1e5 rad, so the bound stays round.
+//!    but no angle of a mechanical model comes near 1e5 rad, so the bound stays round.
 //! 3. On `|r| <= 0.786` (pi/4 plus slack for the rounding of `k`):
 //!    `sin r = r + r^3 S(r^2)` and `cos r = 1 - r^2/2 + r^4 C(r^2)`, S and C of degree 5,
 //!    minimax (Remez) for the relative error of sin and cos, computed with 60-digit

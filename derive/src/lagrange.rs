@@ -173,7 +173,7 @@ impl LagrangesMethod {
             excitation: Vec::new(),
         };
         for &ci in &bias {
-            let (mut cor, mut grav, mut ship) = (Vec::new(), Vec::new(), Vec::new());
+            let (mut cor, mut grav, mut exc) = (Vec::new(), Vec::new(), Vec::new());
             for (t, c) in ci.terms() {
                 let syms = t.free_symbols();
                 let has = |pred: &dyn Fn(SymbolKind, u8) -> bool| {
@@ -183,7 +183,7 @@ impl LagrangesMethod {
                     })
                 };
                 if has(&|k, o| k == SymbolKind::Prescribed && o > 0) {
-                    ship.push((t, c));
+                    exc.push((t, c));
                 } else if has(&|k, o| k == SymbolKind::Coordinate && o > 0) {
                     cor.push((t, c));
                 } else {
@@ -192,7 +192,7 @@ impl LagrangesMethod {
             }
             parts.coriolis.push(Expr::sum_of(cor));
             parts.gravity.push(Expr::sum_of(grav));
-            parts.excitation.push(Expr::sum_of(ship));
+            parts.excitation.push(Expr::sum_of(exc));
         }
         Ok(EquationsOfMotion {
             coordinates: self.coordinates.clone(),

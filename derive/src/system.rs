@@ -132,21 +132,21 @@ pub enum Load {
 pub struct Notes {
     /// What the prescribed motions are (the doc of their emitted struct).
     pub prescribed: String,
-    /// Where the mass matrix is singular, as a phrase: `theta = +-90 deg (the load level
-    /// with the trolley)`. Written into the docs of `accelerations` and into its error.
+    /// Where the mass matrix is singular, as a phrase: `theta = +-90 deg (the rod level with
+    /// its pivot)`. Written into the docs of `accelerations` and into its error.
     pub singular: String,
     /// A sentence added to the doc of the kinetic energy (its source, frame, unit).
     pub kinetic_energy: String,
     /// A sentence added to the doc of the potential energy.
     pub potential_energy: String,
-    /// What drives the excitation part of c, as a phrase: `the ship's motion`.
+    /// What drives the excitation part of c, as a phrase: `the motion of the base`.
     pub excitation: String,
 }
 
 /// A system described by its energies: everything needed to derive and emit its equations.
 #[derive(Clone, Debug, Default)]
 pub struct System {
-    /// Module name of the generated code, a lowercase Rust identifier: `crane`.
+    /// Module name of the generated code, a lowercase Rust identifier: `pendulum`.
     pub name: String,
     /// One-paragraph description, the first line a title.
     pub doc: String,

@@ -305,7 +305,7 @@ fn regressions() -> Vec<Drawn> {
         doc: "A parameter named s.".into(),
         parameters: param_list(&[m, g, l, s]),
         coordinates: coordinate_list(),
-        prescribed: vec![Prescribed::new(z, "m", "heave")],
+        prescribed: vec![Prescribed::new(z, "m", "a base motion")],
         kinetic_energy: pendulum_t + half() * m * (z.qd + y.qd).powi(2),
         potential_energy: pendulum_u + s * z.q * theta.q.sin() + m * g * z.q,
         ..Default::default()

@@ -437,7 +437,7 @@ proptest! {
     }
 
     #[test]
-    fn four_angles_of_the_crane(
+    fn four_angles_at_once(
         theta in -1.6f64..1.6, delta in -1.6f64..1.6, phi in -0.2f64..0.2, psi in -0.2f64..0.2,
     ) {
         let x = [theta, delta, phi, psi];
