@@ -8,7 +8,7 @@ use nalgebra::{Matrix3, Vector3};
 /// The name of this model, as used in errors.
 pub const MODEL: &str = "crane";
 /// Where the mass matrix of this model is singular.
-pub const SINGULAR: &str = "theta = +-90 deg, the load level with the trolley, or a non-positive mass or length";
+pub const SINGULAR: &str = "theta = +-90 deg, the load level with the trolley, or a non-positive mass, or a rope of zero length";
 /// The constants of the model, in the order of [`Params`].
 pub const PARAMETERS: [crate::Quantity; 6] = [
     crate::Quantity {
@@ -765,7 +765,7 @@ fn potential_energy_in<L: crate::trig::Lanes>(
     let u_1 = (h * c_phi + y * s_phi) * c_psi;
     g * (m_p * (z - l * c_delta * c_theta - u_0 + u_1) + m_t * (z - u_0 + u_1))
 }
-/// The model's regularity conditions: functions that vanish where the mass matrix is singular (theta = +-90 deg, the load level with the trolley, or a non-positive mass or length); the equations hold while none changes sign.
+/// The model's regularity conditions: functions that vanish where the mass matrix is singular (theta = +-90 deg, the load level with the trolley, or a non-positive mass, or a rope of zero length); the equations hold while none changes sign.
 ///
 /// ```text
 /// g1 = cos(theta)
@@ -1111,7 +1111,7 @@ fn jacobians_in<L: crate::trig::Lanes>(
 }
 /** The accelerations q'' = (y, theta, delta)'' solving `M q'' = f - c`.
 
- Errors: [`EomError::NonFinite`] naming the first input that is NaN or infinite, [`EomError::Overflow`] when M, c or f is not finite for finite inputs, [`EomError::SingularMassMatrix`] when M is not positive definite (theta = +-90 deg, the load level with the trolley, or a non-positive mass or length).*/
+ Errors: [`EomError::NonFinite`] naming the first input that is NaN or infinite, [`EomError::Overflow`] when M, c or f is not finite for finite inputs, [`EomError::SingularMassMatrix`] when M is not positive definite (theta = +-90 deg, the load level with the trolley, or a non-positive mass, or a rope of zero length).*/
 pub fn accelerations(
     p: &Params,
     q: &Vector3<f64>,

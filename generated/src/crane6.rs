@@ -7,7 +7,7 @@ use nalgebra::{Matrix3, Vector3};
 /// The name of this model, as used in errors.
 pub const MODEL: &str = "crane6";
 /// Where the mass matrix of this model is singular.
-pub const SINGULAR: &str = "theta = +-90 deg, the load level with the trolley, or a non-positive mass or length";
+pub const SINGULAR: &str = "theta = +-90 deg, the load level with the trolley, or a non-positive mass, or a rope of zero length";
 /// The constants of the model, in the order of [`Params`].
 pub const PARAMETERS: [crate::Quantity; 6] = [
     crate::Quantity {
@@ -1245,7 +1245,7 @@ pub fn dissipation(
     let theta_d = q_d[1];
     0.5 * b * (delta_d.powi(2) + theta_d.powi(2))
 }
-/// The model's regularity conditions: functions that vanish where the mass matrix is singular (theta = +-90 deg, the load level with the trolley, or a non-positive mass or length); the equations hold while none changes sign.
+/// The model's regularity conditions: functions that vanish where the mass matrix is singular (theta = +-90 deg, the load level with the trolley, or a non-positive mass, or a rope of zero length); the equations hold while none changes sign.
 ///
 /// ```text
 /// g1 = cos(theta)
@@ -1938,7 +1938,7 @@ fn jacobians_in<L: crate::trig::Lanes>(
 }
 /** The accelerations q'' = (y, theta, delta)'' solving `M q'' = f - c`.
 
- Errors: [`EomError::NonFinite`] naming the first input that is NaN or infinite, [`EomError::Overflow`] when M, c or f is not finite for finite inputs, [`EomError::SingularMassMatrix`] when M is not positive definite (theta = +-90 deg, the load level with the trolley, or a non-positive mass or length).*/
+ Errors: [`EomError::NonFinite`] naming the first input that is NaN or infinite, [`EomError::Overflow`] when M, c or f is not finite for finite inputs, [`EomError::SingularMassMatrix`] when M is not positive definite (theta = +-90 deg, the load level with the trolley, or a non-positive mass, or a rope of zero length).*/
 pub fn accelerations(
     p: &Params,
     q: &Vector3<f64>,

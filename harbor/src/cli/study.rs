@@ -68,22 +68,27 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
         Kind::Robustness => {
             base.sea.components = args.components.unwrap_or(100);
             let mut configs = Vec::new();
-            for motions in [ShipMotions::Paper, ShipMotions::All] {
-                for duration in [600.0, long] {
-                    for damping in [0.0, 0.005, 0.01, 0.02] {
-                        configs.push(Config {
-                            damping,
-                            duration,
-                            motions,
-                        });
+            for trolley in [TrolleyMode::Free, TrolleyMode::Held] {
+                for motions in [ShipMotions::Paper, ShipMotions::All] {
+                    for duration in [600.0, long] {
+                        for damping in [0.0, 0.005, 0.01, 0.02] {
+                            configs.push(Config {
+                                trolley,
+                                damping,
+                                duration,
+                                motions,
+                            });
+                        }
                     }
                 }
             }
             let total = configs.len();
             let results = study::robustness(&base, &vessel, &seeds, &configs, &mut |k, c| {
                 eprintln!(
-                    "study robustness: {}/{total}: zeta {} %, {} s, {} motions ({:.0} s elapsed)",
+                    "study robustness: {}/{total}: {} trolley, zeta {} %, {} s, {} motions ({:.0} s \
+                     elapsed)",
                     k + 1,
+                    c.trolley,
                     100.0 * c.damping,
                     c.duration,
                     motions_name(c.motions),
@@ -145,59 +150,64 @@ fn motions_name(m: ShipMotions) -> &'static str {
     }
 }
 
+fn config_cells(c: &Config) -> String {
+    format!(
+        "| {} | {} | {} s | {} % |",
+        c.trolley,
+        motions_name(c.motions),
+        c.duration,
+        100.0 * c.damping
+    )
+}
+
 fn robustness_md(results: &[study::ConfigResult], seeds: &[u64], components: usize) -> String {
     let mut s = format!(
-        "Model crane6 (trolley free), built-in vessel, sea state 3 (Hs 0.88 m, Tp 7.5 s, ITTC), \
-         {components} wave components, RK4 at 0.01 s, seeds 1 to {}; `harbor study robustness`.\n\n",
+        "Model crane6, built-in vessel, sea state 3 (Hs 0.88 m, Tp 7.5 s, ITTC), {components} \
+         wave components, RK4 at 0.01 s, seeds 1 to {}; `harbor study robustness`. A \
+         configuration whose runs stopped is listed with the first reason.\n\n",
         seeds.len()
     );
-    s.push_str(
-        "Verdicts (seeds where the observation holds):\n\n| ship motions | duration | zeta |",
-    );
-    for o in &results[0].observations {
+    let Some((obs0, seas0)) = results.iter().find_map(|r| r.outcome.as_ref().ok()) else {
+        s.push_str("Every configuration stopped.\n");
+        return s;
+    };
+    let head = "| trolley | ship motions | duration | zeta |";
+    let rule = |n: usize| format!("\n|---|---|---|---|{}\n", "---|".repeat(n));
+    s.push_str("Verdicts (seeds where the observation holds):\n\n");
+    s.push_str(head);
+    for o in obs0 {
         let _ = write!(s, " {} |", o.id);
     }
-    s.push_str("\n|---|---|---|");
-    for _ in &results[0].observations {
-        s.push_str("---|");
-    }
-    s.push('\n');
+    s.push_str(&rule(obs0.len()));
     for r in results {
-        let c = &r.config;
-        let _ = write!(
-            s,
-            "| {} | {} s | {} % |",
-            motions_name(c.motions),
-            c.duration,
-            100.0 * c.damping
-        );
-        for o in &r.observations {
-            let _ = write!(s, " {}/{} |", o.held, o.seeds);
+        s.push_str(&config_cells(&r.config));
+        match &r.outcome {
+            Ok((obs, _)) => {
+                for o in obs {
+                    let _ = write!(s, " {}/{} |", o.held, o.seeds);
+                }
+            }
+            Err(e) => {
+                let _ = write!(s, " stopped: {} |", e.replace('|', "/"));
+            }
         }
         s.push('\n');
     }
     s.push_str(
         "\nSway RMS (deg), mean over the seeds: theta / delta (delta's smallest-largest over the \
-         seeds):\n\n| ship motions | duration | zeta |",
+         seeds):\n\n",
     );
-    for sea in &results[0].seas {
+    s.push_str(head);
+    for sea in seas0 {
         let _ = write!(s, " {} ({} deg) |", sea.sea, sea.heading);
     }
-    s.push_str("\n|---|---|---|");
-    for _ in &results[0].seas {
-        s.push_str("---|");
-    }
-    s.push('\n');
+    s.push_str(&rule(seas0.len()));
     for r in results {
-        let c = &r.config;
-        let _ = write!(
-            s,
-            "| {} | {} s | {} % |",
-            motions_name(c.motions),
-            c.duration,
-            100.0 * c.damping
-        );
-        for sea in &r.seas {
+        let Ok((_, seas)) = &r.outcome else {
+            continue;
+        };
+        s.push_str(&config_cells(&r.config));
+        for sea in seas {
             let _ = write!(
                 s,
                 " {:.4} / {:.4} ({:.3}-{:.3}) |",
@@ -208,26 +218,19 @@ fn robustness_md(results: &[study::ConfigResult], seeds: &[u64], components: usi
     }
     s.push_str(
         "\nStationarity: RMS of the second half over the first, mean over the seeds, theta / \
-         delta (1 for a stationary response):\n\n| ship motions | duration | zeta |",
+         delta (1 for a stationary response):\n\n",
     );
-    for sea in &results[0].seas {
+    s.push_str(head);
+    for sea in seas0 {
         let _ = write!(s, " {} |", sea.sea);
     }
-    s.push_str("\n|---|---|---|");
-    for _ in &results[0].seas {
-        s.push_str("---|");
-    }
-    s.push('\n');
+    s.push_str(&rule(seas0.len()));
     for r in results {
-        let c = &r.config;
-        let _ = write!(
-            s,
-            "| {} | {} s | {} % |",
-            motions_name(c.motions),
-            c.duration,
-            100.0 * c.damping
-        );
-        for sea in &r.seas {
+        let Ok((_, seas)) = &r.outcome else {
+            continue;
+        };
+        s.push_str(&config_cells(&r.config));
+        for sea in seas {
             let _ = write!(s, " {:.2} / {:.2} |", sea.halves_theta, sea.halves_delta);
         }
         s.push('\n');

@@ -18,6 +18,8 @@ use rayon::prelude::*;
 /// One configuration of the robustness study.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Config {
+    /// The trolley: free (the paper's Section 3) or held (braked, as in operation).
+    pub trolley: TrolleyMode,
     /// Sway damping ratio.
     pub damping: f64,
     /// Simulated duration (s).
@@ -41,12 +43,12 @@ pub struct SeaSway {
     pub halves_delta: f64,
 }
 
-/// The result of one configuration.
+/// The result of one configuration: the verdicts and the sway, or why a run stopped (a
+/// free trolley with nothing to hold it drifts along the boom without bound).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ConfigResult {
     pub config: Config,
-    pub observations: Vec<Observation>,
-    pub seas: Vec<SeaSway>,
+    pub outcome: Result<(Vec<Observation>, Vec<SeaSway>), String>,
 }
 
 fn sway_of(cases: &[Case], sea: &'static str, heading: f64) -> SeaSway {
@@ -94,20 +96,22 @@ pub fn robustness(
     for (k, c) in configs.iter().enumerate() {
         progress(k, c);
         let mut sc = base.clone();
+        sc.trolley.mode = Some(c.trolley);
         sc.crane.damping = c.damping;
         sc.simulation.duration = c.duration;
         sc.vessel.motions = c.motions;
         sc.validate().map_err(|e| e.to_string())?;
-        let cases = paper::run_cases(&sc, vessel, seeds)?;
-        let observations = paper::observations(&cases, seeds);
-        let seas = SEAS
-            .iter()
-            .map(|&(sea, heading, _, _)| sway_of(&cases, sea, heading))
-            .collect();
+        let outcome = paper::run_cases(&sc, vessel, seeds).map(|cases| {
+            let observations = paper::observations(&cases, seeds);
+            let seas = SEAS
+                .iter()
+                .map(|&(sea, heading, _, _)| sway_of(&cases, sea, heading))
+                .collect();
+            (observations, seas)
+        });
         out.push(ConfigResult {
             config: *c,
-            observations,
-            seas,
+            outcome,
         });
     }
     Ok(out)
