@@ -4,24 +4,21 @@
 //! study with the nonlinear simulator. Target: the analysis under 0.1 s on 2 cores once the
 //! ship's RAOs are loaded. Run: `cargo bench -p harbor --bench linear`.
 //!
-//! The 3-coordinate model is the paper's crane (free trolley, Table 1) linearized here by
-//! central differences of the generated `crane::accelerations` about the still ship, with a
-//! 2 % damping ratio added to the two pendulum modes (the model has none, and an undamped
-//! resonance has no finite linear response). The 6-coordinate model is a synthetic damped
-//! chain driven by all six ship motions: the emitted Jacobians of larger models are not there
-//! yet, and the cost depends on the sizes, not on the values.
+//! The 3-coordinate model is crane6 (free trolley, Table 1, sway damping ratio 2 %) from the
+//! generated crate's emitted linearization about the still ship. The 6-coordinate model is a
+//! synthetic damped chain driven by all six ship motions: the cost depends on the sizes, not on
+//! the values.
 
 use harbor::config::Scenario;
 use harbor::linear::{
-    Channel, Limit, LinearModel, OperabilitySpec, PoleKind, RaoGrid, ScatterDiagram, operability,
+    Channel, Limit, LinearModel, OperabilitySpec, RaoGrid, ScatterDiagram, operability,
     operability_on, study_grid,
 };
 use harbor::ship::{BuiltinVessel, RaoSource, RaoTable, Vessel};
+use harbor::sim::linearize::still_linear_model;
 use harbor::sim::run::Options;
 use harbor::sim::scenario;
-use harbor_eom::crane;
-use harbor_eom::crane::Prescribed as ShipMotion;
-use nalgebra::{DMatrix, Vector3};
+use nalgebra::DMatrix;
 use num_complex::Complex64;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -38,88 +35,15 @@ fn best_of<T>(n: usize, mut f: impl FnMut() -> T) -> (f64, T) {
     (best, out.expect("n > 0"))
 }
 
-/// The crane with a free trolley linearized about q = 0, q' = 0, the ship still: the
-/// columns of E are heave, roll, pitch (z, phi, psi), as in the generated `ShipMotion`.
+/// crane6 (six ship motions, trolley free, Table 1) linearized by the generated crate about
+/// the still ship, the sway damped at 2 % (b from the damping ratio): the emitted, symbolically
+/// derived Jacobians.
 fn linearized_crane() -> LinearModel {
-    let p = crane::Params::default();
-    let acc = |x: &[f64; 6], s: &[f64; 9]| -> [f64; 3] {
-        let sm = ShipMotion {
-            z: s[0],
-            z_d: s[1],
-            z_dd: s[2],
-            phi: s[3],
-            phi_d: s[4],
-            phi_dd: s[5],
-            psi: s[6],
-            psi_d: s[7],
-            psi_dd: s[8],
-        };
-        let a = crane::accelerations(
-            &p,
-            &Vector3::new(x[0], x[1], x[2]),
-            &Vector3::new(x[3], x[4], x[5]),
-            &sm,
-            &crane::Inputs { f_y: 0.0 },
-        )
-        .expect("the still-ship equilibrium is regular");
-        [a[0], a[1], a[2]]
-    };
-    let h = 1e-6;
-    let mut a = DMatrix::zeros(6, 6);
-    for j in 0..3 {
-        a[(j, 3 + j)] = 1.0;
-    }
-    for k in 0..6 {
-        let (mut xp, mut xm) = ([0.0; 6], [0.0; 6]);
-        xp[k] = h;
-        xm[k] = -h;
-        let (fp, fm) = (acc(&xp, &[0.0; 9]), acc(&xm, &[0.0; 9]));
-        for i in 0..3 {
-            a[(3 + i, k)] = (fp[i] - fm[i]) / (2.0 * h);
-        }
-    }
-    let mut e = [0, 1, 2].map(|_| DMatrix::zeros(6, 3));
-    for motion in 0..3 {
-        for d in 0..3 {
-            let (mut sp, mut sm) = ([0.0; 9], [0.0; 9]);
-            sp[3 * motion + d] = h;
-            sm[3 * motion + d] = -h;
-            let (fp, fm) = (acc(&[0.0; 6], &sp), acc(&[0.0; 6], &sm));
-            for i in 0..3 {
-                e[d][(3 + i, motion)] = (fp[i] - fm[i]) / (2.0 * h);
-            }
-        }
-    }
-    let model = LinearModel::new(
-        vec![
-            Channel::new("y", "m", "trolley position on the boom"),
-            Channel::new("theta", "rad", "sway of the load across the boom"),
-            Channel::new("delta", "rad", "sway of the load along the boom"),
-        ],
-        vec![
-            Channel::ship_motion(3).expect("heave"),
-            Channel::ship_motion(4).expect("roll"),
-            Channel::ship_motion(5).expect("pitch"),
-        ],
-        a,
-        e,
-    )
-    .expect("a well-formed linearization");
-    // 2 % of critical on theta and delta at the frequencies of the undamped pendulum modes.
-    let poles = model.poles().expect("poles");
-    let mut w: Vec<f64> = poles
-        .iter()
-        .filter(|p| p.kind == PoleKind::Undamped && p.im > 0.0)
-        .map(|p| p.im)
-        .collect();
-    w.sort_by(f64::total_cmp);
-    assert_eq!(w.len(), 2, "two pendulum modes: {poles:?}");
-    let damped = model
-        .with_damping("delta", 2.0 * 0.02 * w[0])
-        .and_then(|m| m.with_damping("theta", 2.0 * 0.02 * w[1]))
-        .expect("damping");
-    damped.stable_poles().expect("damped crane is stable");
-    damped
+    let mut sc = Scenario::default();
+    sc.crane.model = "crane6".into();
+    sc.crane.damping = 0.02;
+    let setup = scenario::setup(&sc).expect("the scenario's model");
+    still_linear_model(&*setup.model, &setup.held, sc.crane.l).expect("the still linearization")
 }
 
 /// A synthetic 6-coordinate damped chain (natural periods 4-17 s, 2-5 % damping) driven by
@@ -174,10 +98,11 @@ fn main() {
     );
     let crane = linearized_crane();
     let chain = chain6();
+    // The sway only: the free trolley's position has a pole at zero frequency (no restoring
+    // force along the boom), so its statistic depends on how far down the band reaches.
     let crane_spec = OperabilitySpec::new(vec![
         Limit::degrees("theta", 1.0),
         Limit::degrees("delta", 1.0),
-        Limit::new("y", 0.5),
     ]);
     let chain_spec = OperabilitySpec::new(
         (1..=6)
@@ -239,21 +164,17 @@ fn main() {
         analysis.push((t_on, t_rao));
     }
 
-    // The same 3-coordinate study on the WAMIT table of the semi-submersible (heave, roll and
-    // pitch; interpolated, so cheap to evaluate), where the data are present.
+    // The same 3-coordinate study on the WAMIT table of the semi-submersible (all six motions;
+    // interpolated, so cheap to evaluate), where the data are present.
     let wamit = match std::env::var_os("HARBOR_WAMIT_DIR") {
         Some(d) => PathBuf::from(d),
         None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/mss-semisub"),
     }
     .join("semisub.4");
     if let Ok(table) = RaoTable::from_file(&wamit) {
-        let rao3 = |w: f64, b: f64| {
-            let r = table.rao(w, b);
-            let z = Complex64::new(0.0, 0.0);
-            [z, z, r.heave, r.roll, r.pitch, z]
-        };
+        let rao6 = |w: f64, b: f64| table.rao(w, b).to_array();
         let (t, r) = best_of(5, || {
-            operability(&crane, &rao3, &sd, &crane_spec).expect("study on the WAMIT table")
+            operability(&crane, &rao6, &sd, &crane_spec).expect("study on the WAMIT table")
         });
         println!(
             "3 coordinates on the WAMIT table semisub.4: whole study, RAOs inside {:.2} ms; \

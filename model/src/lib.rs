@@ -173,9 +173,10 @@ fn crane_notes(motion: &str) -> Notes {
              time derivative (SI units, angles in radians). `Default` is the ship still and \
              level."
         ),
-        singular: "theta = +-90 deg, the load level with the trolley, or a non-positive mass, or a \
+        singular:
+            "theta = +-90 deg, the load level with the trolley, or a non-positive mass, or a \
                    rope of zero length"
-            .into(),
+                .into(),
         kinetic_energy: "Eq. (10), in J, in the inertial frame.".into(),
         potential_energy: "Eq. (11), in J, zero at the mean free surface.".into(),
         excitation: "the ship's motion".into(),

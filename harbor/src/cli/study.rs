@@ -6,7 +6,7 @@
 //! - `headings`: which heading is best in the frequency domain, at sea state 3 and over a
 //!   year of North Atlantic weather.
 
-use harbor::config::{Scenario, ShipMotions, TrolleyMode};
+use harbor::config::{RaoSource, Scenario, ShipMotions, TrolleyMode};
 use harbor::limits;
 use harbor::linear::{Limit, ScatterDiagram};
 use harbor::sim::study::{self, Config};
@@ -43,6 +43,12 @@ pub struct Args {
     /// The long duration (s) of the robustness and linear studies.
     #[arg(long, value_name = "S", default_value_t = 10_800.0)]
     pub long: f64,
+    /// WAMIT `.4` RAO file instead of the built-in vessel.
+    #[arg(long, value_name = "FILE", conflicts_with = "wamit")]
+    pub rao: Option<PathBuf>,
+    /// WAMIT coefficient files PREFIX.1, .3, .hst, .frc instead of the built-in vessel.
+    #[arg(long, value_name = "PREFIX")]
+    pub wamit: Option<PathBuf>,
     /// Output directory for the Markdown.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -62,7 +68,14 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     let mut base = Scenario::default();
     base.crane.model = "crane6".into();
     base.output.interval = 0.1;
+    if let Some(p) = &args.rao {
+        base.vessel.rao = RaoSource::Wamit(p.clone());
+    }
+    if let Some(p) = &args.wamit {
+        base.vessel.rao = RaoSource::WamitCoefficients(p.clone());
+    }
     let vessel = scenario::load_vessel(&base.vessel.rao)?;
+    let vessel_name = harbor::ship::RaoSource::name(&vessel);
     let started = std::time::Instant::now();
     let md = match args.kind {
         Kind::Robustness => {
@@ -95,7 +108,7 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
                     started.elapsed().as_secs_f64()
                 );
             })?;
-            robustness_md(&results, &seeds, base.sea.components)
+            robustness_md(&results, &seeds, base.sea.components, &vessel_name)
         }
         Kind::Linear => {
             base.sea.components = args.components.unwrap_or(400);
@@ -114,7 +127,7 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
                     )
                 },
             )?;
-            linear_md(&rows, &seeds, base.sea.components, long)
+            linear_md(&rows, &seeds, base.sea.components, long, &vessel_name)
         }
         Kind::Headings => {
             let scatter = ScatterDiagram::iacs_rec34_north_atlantic()?;
@@ -126,7 +139,7 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
                 ("held, zeta 2 %", TrolleyMode::Held, 0.02),
             ];
             let r = study::headings(&base, &vessel, &cases, &scatter, &limits, 15.0)?;
-            headings_md(&r)
+            headings_md(&r, &vessel_name)
         }
     };
     if let Some(dir) = &args.out {
@@ -160,9 +173,14 @@ fn config_cells(c: &Config) -> String {
     )
 }
 
-fn robustness_md(results: &[study::ConfigResult], seeds: &[u64], components: usize) -> String {
+fn robustness_md(
+    results: &[study::ConfigResult],
+    seeds: &[u64],
+    components: usize,
+    vessel: &str,
+) -> String {
     let mut s = format!(
-        "Model crane6, built-in vessel, sea state 3 (Hs 0.88 m, Tp 7.5 s, ITTC), {components} \
+        "Model crane6, vessel: {vessel}, sea state 3 (Hs 0.88 m, Tp 7.5 s, ITTC), {components} \
          wave components, RK4 at 0.01 s, seeds 1 to {}; `harbor study robustness`. A \
          configuration whose runs stopped is listed with the first reason.\n\n",
         seeds.len()
@@ -238,9 +256,15 @@ fn robustness_md(results: &[study::ConfigResult], seeds: &[u64], components: usi
     s
 }
 
-fn linear_md(rows: &[study::SigmaRow], seeds: &[u64], components: usize, long: f64) -> String {
+fn linear_md(
+    rows: &[study::SigmaRow],
+    seeds: &[u64],
+    components: usize,
+    long: f64,
+    vessel: &str,
+) -> String {
     let mut s = format!(
-        "Model crane6, zeta = 2 %, six ship motions, built-in vessel, ITTC spectrum with Tp 7.5 s; \
+        "Model crane6, zeta = 2 %, six ship motions, vessel: {vessel}, ITTC spectrum with Tp 7.5 s; \
          frequency domain from the emitted linearization about the still ship; time domain: \
          {long} s nonlinear runs, {components} wave components, seeds 1 to {} (standard \
          deviation of each run, then the mean; range over the seeds); `harbor study linear`.\n\n\
@@ -268,9 +292,9 @@ fn linear_md(rows: &[study::SigmaRow], seeds: &[u64], components: usize, long: f
     s
 }
 
-fn headings_md(cases: &[study::HeadingCase]) -> String {
-    let mut s = String::from(
-        "Model crane6, six ship motions, built-in vessel; sigma at sea state 3 (Hs 0.88 m, \
+fn headings_md(cases: &[study::HeadingCase], vessel: &str) -> String {
+    let mut s = format!(
+        "Model crane6, six ship motions, vessel: {vessel}; sigma at sea state 3 (Hs 0.88 m, \
          Tp 7.5 s, ITTC); operability over IACS Rec. 34 North Atlantic with theta, delta <= 2 \
          deg (most probable maximum over 3 h); `harbor study headings`.\n\n| heading (deg) |",
     );
