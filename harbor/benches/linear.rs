@@ -19,7 +19,6 @@ use harbor::sim::linearize::still_linear_model;
 use harbor::sim::run::Options;
 use harbor::sim::scenario;
 use nalgebra::DMatrix;
-use num_complex::Complex64;
 use std::path::PathBuf;
 use std::time::Instant;
 
