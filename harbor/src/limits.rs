@@ -94,6 +94,13 @@ impl Limit {
             })
         }
     }
+
+    /// [`Limit::check`] for a count or a seed. The comparison is exact: every limit on
+    /// integers is below 2^53, where `u64` to `f64` is exact, and a larger value converts to
+    /// at least 2^53.
+    pub fn check_integer(&self, key: &str, v: u64) -> Result<u64, OutOfRange> {
+        self.check(key, v as f64).map(|_| v)
+    }
 }
 
 /// Wave heading chi (deg): the direction the waves travel.
@@ -142,6 +149,22 @@ pub const HOIST_ACCEL: Limit = Limit::positive(20.0, "the hoisting acceleration 
 pub const START: Limit = Limit::closed(0.0, 86_400.0, "a start time (s)");
 /// Seeds per case in studies.
 pub const SEEDS: Limit = Limit::closed(1.0, 1000.0, "the number of seeds");
+/// The seed of the random wave phases: the integers that JSON readers holding numbers as
+/// doubles read back unchanged (up to 2^53 - 1), since every output records its seed.
+pub const SEED: Limit = Limit::closed(0.0, 9_007_199_254_740_991.0, "the seed");
+/// Heading increment of a sweep (deg); it must also divide 360.
+pub const HEADING_STEP: Limit = Limit::closed(0.1, 360.0, "the heading increment (deg)");
+/// Length of a time-domain realization of the ship motion (s).
+pub const TIME_DOMAIN: Limit = Limit::positive(1e7, "the time-domain duration (s)");
+/// Sampling interval of a time-domain realization of the ship motion (s).
+pub const SAMPLE_INTERVAL: Limit = Limit::closed(1e-3, 60.0, "the sampling interval (s)");
+/// Samples of a time-domain realization beyond which it is refused (minutes of computing).
+pub const MAX_SAMPLES: f64 = 1e8;
+/// Polynomial order of the Savitzky-Golay smoother: second derivatives need at least 2.
+pub const SMOOTHER_ORDER: Limit = Limit::closed(2.0, 6.0, "the smoother's polynomial order");
+/// Half window of the Savitzky-Golay smoother (samples).
+pub const SMOOTHER_HALF_WINDOW: Limit =
+    Limit::closed(1.0, 100_000.0, "the smoother's half window (samples)");
 
 /// Output rows beyond which a time series is not written (about 2 GB of CSV): raise the
 /// output interval instead.
@@ -166,5 +189,22 @@ mod tests {
         let e = HS.check("--hs", 1e300).unwrap_err().to_string();
         assert!(e.contains("1e300") && e.len() < 120, "{e}");
         assert!(HS.check("hs", 0.0).is_err() && HS.check("hs", 30.0).is_ok());
+    }
+
+    #[test]
+    fn integers_are_compared_exactly() {
+        let top = 9_007_199_254_740_991u64;
+        assert_eq!(SEED.check_integer("--seed", top), Ok(top));
+        assert!(SEED.check_integer("--seed", top + 1).is_err());
+        let e = SEED
+            .check_integer("--seed", u64::MAX)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("--seed = 1.8446744073709552e19: the seed"),
+            "{e}"
+        );
+        assert!(SEEDS.check_integer("--seeds", 0).is_err());
+        assert_eq!(SEEDS.check_integer("--seeds", 1000), Ok(1000));
     }
 }
