@@ -16,7 +16,12 @@ mod cli {
 #[command(
     name = "harbor",
     version,
-    about = "Sea, ship motion and crane dynamics of the mobile harbor"
+    about = "Sea, ship motion and crane dynamics of the mobile harbor",
+    after_help = "Example scenarios, one per model and trolley mode: harbor/scenarios/*.toml \
+                  (harbor simulate --config harbor/scenarios/crane6_hoisting.toml --out out/hoist).\n\
+                  Exit status: 0 done; 1 an error, named on standard error; 2 a command line \
+                  that cannot be parsed; 141 standard output closed by its reader \
+                  (e.g. `| head -1`), without a message."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -38,7 +43,10 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return cli::common::usage_exit(&e),
+    };
     let result = match cli.command {
         Command::ShipStats(args) => cli::ship_stats::run(&args),
         Command::Simulate(args) => cli::simulate::run(&args),
@@ -48,9 +56,6 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::FAILURE
-        }
+        Err(e) => cli::common::fail(&*e),
     }
 }

@@ -134,9 +134,13 @@ fn ship_stats_prints_the_three_sigmas() {
 #[test]
 fn ship_stats_rejects_bad_input_clearly() {
     let out = harbor(&["ship-stats", "--hs", "-1", "--t1", "5.8", "--heading", "90"]);
-    assert!(!out.status.success());
+    assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("Hs"), "{err}");
+    assert_eq!(
+        err,
+        "error: --hs = -1: the significant wave height (m) must be above 0 to 30\n"
+    );
+    assert!(out.stdout.is_empty());
     let out = harbor(&[
         "ship-stats",
         "--rao",
@@ -159,5 +163,8 @@ fn ship_stats_rejects_bad_input_clearly() {
         "--heading",
         "1000",
     ]);
-    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("heading"));
+    assert_eq!(
+        String::from_utf8_lossy(&out.stderr),
+        "error: --heading = 1000: the wave heading (deg) must be from -360 to 360\n"
+    );
 }

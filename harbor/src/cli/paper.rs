@@ -1,8 +1,13 @@
 //! `harbor paper`: the paper's Section 3 in one command.
 
-use super::common::ScenarioArgs;
+use super::common::{self, Progress, ScenarioArgs, SeaFlags, check_count};
+use harbor::config::Scenario;
+use harbor::limits;
+use harbor::ship::Vessel;
 use harbor::sim::paper::{self, Case, Observation, SEAS, TABLE};
+use harbor::sim::run::Options;
 use harbor::sim::{output, scenario};
+use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -123,6 +128,39 @@ fn escape(t: &str) -> String {
         .replace('"', "&quot;")
 }
 
+/// [`paper::run_cases`] with progress: every (sea, seed) pair in parallel, the record kept
+/// for the first seed (the figures).
+fn run_cases(
+    base: &Scenario,
+    vessel: &Vessel,
+    seeds: &[u64],
+    progress: &Progress,
+) -> Result<Vec<Case>, String> {
+    let jobs: Vec<(usize, u64)> = (0..SEAS.len())
+        .flat_map(|i| seeds.iter().map(move |&s| (i, s)))
+        .collect();
+    jobs.par_iter()
+        .map(|&(i, seed)| {
+            let (sea, heading, _, _) = SEAS[i];
+            let mut sc = base.clone();
+            sc.sea.heading = heading;
+            sc.sea.seed = seed;
+            let motion = scenario::ship_motion(&sc, vessel)?;
+            let record = scenario::run_on(&sc, &motion, Options::default())
+                .map_err(|e| format!("{sea} sea, seed {seed}: {e}"))?;
+            let stats = scenario::summarize(&record);
+            progress.inc();
+            Ok(Case {
+                sea,
+                heading,
+                seed,
+                stats,
+                record: (seed == seeds[0]).then_some(record),
+            })
+        })
+        .collect()
+}
+
 fn file_name(p: &Path) -> String {
     p.file_name()
         .map(|f| f.to_string_lossy().into_owned())
@@ -131,14 +169,17 @@ fn file_name(p: &Path) -> String {
 
 /// Runs the subcommand.
 pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
-    if !(1..=1000).contains(&args.seeds) {
-        return Err(format!("--seeds {}: expected 1 to 1000", args.seeds).into());
-    }
+    check_count(limits::SEEDS, "--seeds", args.seeds)?;
     let base = args.scenario.scenario()?;
-    let vessel = scenario::load_vessel(&base.vessel.rao)?;
+    let (setup, _) = args.scenario.setup(&base, SeaFlags::default())?;
     let seeds: Vec<u64> = (1..=args.seeds).collect();
-    let trolley = harbor::sim::scenario::setup(&base)?.trolley;
-    let cases = paper::run_cases(&base, &vessel, &seeds)?;
+    let progress = Progress::runs("paper", (SEAS.len() * seeds.len()) as u64)?;
+    progress.stage(Some("preparing the vessel"));
+    let vessel = args.scenario.vessel(&base)?;
+    progress.stage(None);
+    let cases = run_cases(&base, &vessel, &seeds, &progress)?;
+    progress.finish();
+    let trolley = setup.trolley;
     let obs = paper::observations(&cases, &seeds);
     output::ensure_dir(&args.out)?;
     let mut figures = Vec::new();
@@ -185,14 +226,8 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     let md = markdown(&cases, &obs, args.seeds, &command);
     output::write_text(&args.out.join("paper.md"), &md)?;
     output::write_text(&args.out.join("index.html"), &html(&md, &figures))?;
-    let json = serde_json::json!({
-        "vessel": harbor::ship::RaoSource::name(&vessel),
-        "hs_m": base.sea.hs,
-        "t1_s": output::round6(base.sea.mean_period()),
-        "components": base.sea.components,
-        "duration_s": base.simulation.duration,
-        "model": base.crane.model,
-        "trolley": trolley.to_string(),
+    let mut json = common::settings_json(&base, &setup, &vessel);
+    let study = serde_json::json!({
         "seeds": seeds,
         "cases": cases.iter().map(|c| serde_json::json!({
             "sea": c.sea, "heading_deg": c.heading, "seed": c.seed,
@@ -203,11 +238,16 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
             "verdict": o.verdict(),
         })).collect::<Vec<_>>(),
     });
+    if let (Some(o), serde_json::Value::Object(study)) = (json.as_object_mut(), study) {
+        o.extend(study);
+    }
     output::write_text(
         &args.out.join("paper.json"),
         &(serde_json::to_string_pretty(&json)? + "\n"),
     )?;
-    print!("{md}");
-    println!("\nwrote {}", args.out.join("index.html").display());
+    common::print(&format!(
+        "{md}\nwrote {}\n",
+        args.out.join("index.html").display()
+    ))?;
     Ok(())
 }

@@ -1,6 +1,6 @@
 //! `harbor simulate`: one scenario; CSV time series, figures, and a summary.
 
-use super::common::{ScenarioArgs, name_flags};
+use super::common::{self, Progress, ScenarioArgs, SeaFlags};
 use harbor::sim::run::Options;
 use harbor::sim::{output, scenario};
 use std::io::Write;
@@ -11,10 +11,11 @@ use std::path::PathBuf;
 pub struct Args {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
-    /// Direction the waves travel, chi (deg): 180 heading, 45 quartering, 90 beam sea.
+    /// Direction the waves travel, chi (deg): 180 heading, 45 quartering, 90 beam sea
+    /// [default: 180].
     #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
     pub heading: Option<f64>,
-    /// Seed of the random wave phases.
+    /// Seed of the random wave phases [default: 1].
     #[arg(long, value_name = "N")]
     pub seed: Option<u64>,
     /// Output directory.
@@ -24,23 +25,23 @@ pub struct Args {
 
 /// Runs the subcommand.
 pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
-    let mut sc = args.scenario.scenario()?;
-    if let Some(h) = args.heading {
-        sc.sea.heading = h;
-    }
-    if let Some(s) = args.seed {
-        sc.sea.seed = s;
-    }
-    sc.validate().map_err(|e| name_flags(&e.message))?;
-    let setup = scenario::setup(&sc)?;
-    let vessel = scenario::load_vessel(&sc.vessel.rao)?;
+    let sea = SeaFlags {
+        heading: args.heading,
+        seed: args.seed,
+    };
+    let sc = args.scenario.scenario_with(sea)?;
+    let (setup, controller) = args.scenario.setup(&sc, sea)?;
+    let progress = Progress::fraction("simulate")?;
+    progress.stage(Some("preparing the vessel"));
+    let vessel = args.scenario.vessel(&sc)?;
+    progress.stage(None);
     let motion = scenario::ship_motion(&sc, &vessel)?;
     output::ensure_dir(&args.out)?;
     let csv_path = args.out.join("timeseries.csv");
     let file = std::fs::File::create(&csv_path)
         .map_err(|e| format!("cannot write {}: {e}", csv_path.display()))?;
     let mut csv = std::io::BufWriter::new(file);
-    let controller = scenario::controller(&sc, &setup)?;
+    let mut report = |f: f64| progress.set_fraction(f);
     let record = scenario::run_setup(
         &sc,
         &setup,
@@ -48,11 +49,13 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
         &motion,
         Options {
             csv: Some(&mut csv),
+            progress: Some(&mut report),
             ..Options::default()
         },
     )?;
     csv.flush()
         .map_err(|e| format!("cannot write {}: {e}", csv_path.display()))?;
+    progress.finish();
     let stats = scenario::summarize(&record);
     let title = format!(
         "{}, chi = {} deg, Hs = {} m, T1 = {:.3} s, seed {}",
@@ -72,26 +75,31 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
         &format!("Trolley and sway ({} trolley), {title}", setup.trolley),
         &record,
     )?;
-    let json = serde_json::json!({
-        "model": sc.crane.model,
-        "heading_deg": sc.sea.heading,
-        "hs_m": sc.sea.hs,
-        "t1_s": output::round6(sc.sea.mean_period()),
-        "seed": sc.sea.seed,
-        "components": sc.sea.components,
-        "duration_s": sc.simulation.duration,
-        "trolley": setup.trolley.to_string(),
-        "vessel": harbor::ship::RaoSource::name(&vessel),
-        "steps": record.ode.steps,
-        "rejected_steps": record.ode.rejected,
-        "summary": output::summary_json(&stats),
-    });
+    let mut json = common::settings_json(&sc, &setup, &vessel);
+    if let Some(o) = json.as_object_mut() {
+        let config = args
+            .scenario
+            .config
+            .as_ref()
+            .map(|p| p.display().to_string());
+        o.insert("config".into(), serde_json::json!(config));
+        o.insert("heading_deg".into(), serde_json::json!(sc.sea.heading));
+        o.insert("seed".into(), serde_json::json!(sc.sea.seed));
+        o.insert("steps".into(), serde_json::json!(record.ode.steps));
+        o.insert(
+            "rejected_steps".into(),
+            serde_json::json!(record.ode.rejected),
+        );
+        o.insert("summary".into(), output::summary_json(&stats));
+    }
     output::write_text(
         &args.out.join("summary.json"),
         &(serde_json::to_string_pretty(&json)? + "\n"),
     )?;
-    let mut out = std::io::stdout().lock();
-    write!(out, "{}", output::summary_table(&stats))?;
-    writeln!(out, "wrote {}", args.out.display())?;
+    common::print(&format!(
+        "{}wrote {}\n",
+        output::summary_table(&stats),
+        args.out.display()
+    ))?;
     Ok(())
 }
