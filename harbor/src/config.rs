@@ -8,7 +8,8 @@
 //! m_p = 20000.0       # payload, kg
 //! h = 10.0            # crane height, m
 //! l = 8.0             # rope length, m (the initial one when hoisting)
-//! x = 5.0             # gantry position, m
+//! x = 5.0             # gantry position, m (the initial one for crane_gantry)
+//! m_g = 40000.0       # moving mass of the gantry, kg (crane_gantry)
 //! g = 9.81            # m/s^2
 //! damping = 0.0       # sway damping ratio zeta (crane6): b = 2 zeta m_p l^2 sqrt(g / l)
 //!
@@ -95,6 +96,8 @@ pub struct Crane {
     pub l: f64,
     pub x: f64,
     pub g: f64,
+    /// Moving mass of the gantry (crane_gantry).
+    pub m_g: f64,
     /// Sway damping ratio zeta.
     pub damping: f64,
 }
@@ -109,6 +112,7 @@ impl Default for Crane {
             l: 8.0,
             x: 5.0,
             g: 9.81,
+            m_g: 40000.0,
             damping: 0.0,
         }
     }
@@ -465,6 +469,7 @@ impl Scenario {
         check(lim::ROPE, "crane.l", c.l)?;
         check(lim::POSITION, "crane.x", c.x)?;
         check(lim::GRAVITY, "crane.g", c.g)?;
+        check(lim::MASS, "crane.m_g", c.m_g)?;
         check(lim::DAMPING, "crane.damping", c.damping)?;
         let h = &self.hoist;
         if h.profile == HoistProfile::Move {
@@ -491,29 +496,14 @@ impl Scenario {
         }
         check(lim::HEADING, "sea.heading", s.heading)?;
         check(lim::COMPONENTS, "sea.components", s.components as f64)?;
+        lim::SEED
+            .check_integer("sea.seed", s.seed)
+            .map_err(|e| err(e.to_string()))?;
         let m = &self.simulation;
         check(lim::DURATION, "simulation.duration", m.duration)?;
         check(lim::STEP, "simulation.step", m.step)?;
-        check(
-            crate::limits::Limit {
-                lo: 1e-14,
-                lo_included: true,
-                hi: 0.1,
-                what: "the relative tolerance",
-            },
-            "simulation.rtol",
-            m.rtol,
-        )?;
-        check(
-            crate::limits::Limit {
-                lo: 1e-16,
-                lo_included: true,
-                hi: 1.0,
-                what: "the absolute tolerance",
-            },
-            "simulation.atol",
-            m.atol,
-        )?;
+        check(lim::RTOL, "simulation.rtol", m.rtol)?;
+        check(lim::ATOL, "simulation.atol", m.atol)?;
         check(lim::MAX_STEP, "simulation.max_step", m.max_step)?;
         let i = &self.initial;
         check(lim::SWAY_ANGLE, "initial.theta", i.theta)?;

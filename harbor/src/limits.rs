@@ -115,6 +115,10 @@ pub const TP: Limit = Limit::closed(1.0, 50.0, "the modal wave period Tp (s)");
 pub const DURATION: Limit = Limit::positive(86_400.0, "the duration (s)");
 /// RK4 step (s).
 pub const STEP: Limit = Limit::closed(1e-5, 1.0, "the integration step (s)");
+/// Relative tolerance of the adaptive integrator.
+pub const RTOL: Limit = Limit::closed(1e-14, 0.1, "the relative tolerance");
+/// Absolute tolerance of the adaptive integrator.
+pub const ATOL: Limit = Limit::closed(1e-16, 1.0, "the absolute tolerance");
 /// Largest adaptive step (s).
 pub const MAX_STEP: Limit = Limit::closed(1e-5, 10.0, "the largest adaptive step (s)");
 /// Output interval (s).

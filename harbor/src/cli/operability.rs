@@ -8,7 +8,6 @@ use harbor::linear::{
     report::{envelope_csv, operability_csv, operability_table, write_operability_polar},
 };
 use harbor::sim::output;
-use std::io::Write as _;
 use std::path::PathBuf;
 
 /// The statistic a limit applies to.
@@ -128,11 +127,11 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
             }))? + "\n"),
         )?;
     }
-    let mut stdout = std::io::stdout().lock();
-    write!(stdout, "{table}")?;
+    let mut text = table;
     if let Some(dir) = &args.out {
-        writeln!(stdout, "wrote {}", dir.display())?;
+        text.push_str(&format!("wrote {}\n", dir.display()));
     }
+    super::common::print(&text)?;
     Ok(())
 }
 

@@ -11,7 +11,6 @@ use harbor::sea::Spectrum;
 use harbor::sim::output;
 use serde_json::json;
 use std::fmt::Write as _;
-use std::io::Write as _;
 use std::path::PathBuf;
 
 /// Arguments of `harbor response`.
@@ -111,8 +110,7 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
         write_files(dir, &lm, &rao, heading, &spectrum, &sc.crane.model)?;
         out["wrote"] = json!(dir.display().to_string());
     }
-    let mut stdout = std::io::stdout().lock();
-    writeln!(stdout, "{}", serde_json::to_string_pretty(&out)?)?;
+    super::common::print(&(serde_json::to_string_pretty(&out)? + "\n"))?;
     Ok(())
 }
 

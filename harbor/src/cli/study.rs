@@ -12,7 +12,6 @@ use harbor::linear::{Limit, ScatterDiagram};
 use harbor::sim::study::{self, Config};
 use harbor::sim::{output, scenario};
 use std::fmt::Write as _;
-use std::io::Write as _;
 use std::path::PathBuf;
 
 /// The studies.
@@ -54,16 +53,13 @@ pub struct Args {
     pub out: Option<PathBuf>,
 }
 
-fn yes(text: &str) -> Result<(), Box<dyn std::error::Error>> {
-    let mut out = std::io::stdout().lock();
-    write!(out, "{text}")?;
-    Ok(())
-}
-
 /// Runs the subcommand.
 pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     let seeds_n = limits::SEEDS.check("--seeds", args.seeds as f64)? as u64;
     let long = limits::DURATION.check("--long", args.long)?;
+    if let Some(n) = args.components {
+        limits::COMPONENTS.check("--components", n as f64)?;
+    }
     let seeds: Vec<u64> = (1..=seeds_n).collect();
     let mut base = Scenario::default();
     base.crane.model = "crane6".into();
@@ -151,7 +147,7 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
         };
         output::write_text(&dir.join(name), &md)?;
     }
-    yes(&md)?;
+    super::common::print(&md)?;
     eprintln!("study done in {:.0} s", started.elapsed().as_secs_f64());
     Ok(())
 }

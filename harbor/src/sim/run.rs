@@ -329,8 +329,9 @@ pub fn simulate<M: MotionInput>(
             use std::fmt::Write as _;
             line.clear();
             let _ = write!(line, "{:.*}", decimals, k as f64 * dt_out);
+            // Shortest round-trip form, in exponent form where that is shorter (5e-17).
             for v in &row[1..] {
-                let _ = write!(line, ",{v}");
+                let _ = write!(line, ",{v:?}");
             }
             line.push('\n');
             w.write_all(line.as_bytes())

@@ -111,6 +111,7 @@ pub fn setup(sc: &Scenario) -> Result<Setup, String> {
     for q in params {
         let v = match q.name {
             "m_t" => Some(c.m_t),
+            "m_g" => Some(c.m_g),
             "m_p" => Some(c.m_p),
             "h" => Some(c.h),
             "l" => Some(c.l),
@@ -153,6 +154,7 @@ pub fn setup(sc: &Scenario) -> Result<Setup, String> {
     for (k, q) in coords.iter().enumerate() {
         let (v, rate) = match q.name {
             "y" => (sc.trolley.y0, i.y_rate),
+            "x" => (c.x, 0.0),
             "theta" => (i.theta.to_radians(), i.theta_rate.to_radians()),
             "delta" => (i.delta.to_radians(), i.delta_rate.to_radians()),
             _ => (0.0, 0.0),
