@@ -265,13 +265,13 @@ fn linear_md(
          {long} s nonlinear runs, {components} wave components, seeds 1 to {} (standard \
          deviation of each run, then the mean; range over the seeds); `harbor study linear`.\n\n\
          | trolley | Hs (m) | sea | coordinate | spectral sigma | time-domain sigma (range) | \
-         time / spectral |\n|---|---|---|---|---|---|---|\n",
+         time / spectral | runs stopped |\n|---|---|---|---|---|---|---|---|\n",
         seeds.len()
     );
     for r in rows {
         let _ = writeln!(
             s,
-            "| {} | {} | {} ({} deg) | {} ({}) | {:.4} | {:.4} ({:.4}-{:.4}) | {:.3} |",
+            "| {} | {} | {} ({} deg) | {} ({}) | {:.4} | {:.4} ({:.4}-{:.4}) | {:.3} | {} |",
             r.trolley,
             r.hs,
             r.sea,
@@ -282,8 +282,31 @@ fn linear_md(
             r.time_domain,
             r.time_range.0,
             r.time_range.1,
-            r.ratio()
+            r.ratio(),
+            r.stopped
         );
+    }
+    // One line per sea whose runs stopped: every coordinate of that sea shares the reason.
+    let mut listed: Vec<(String, String, &str)> = Vec::new();
+    for r in rows {
+        let Some(why) = &r.reason else { continue };
+        let key = (r.trolley.to_string(), r.hs.to_string(), r.sea);
+        if listed.contains(&key) {
+            continue;
+        }
+        if listed.is_empty() {
+            s.push_str("\nRuns that stopped (the sigmas above are over the others):\n\n");
+        }
+        let _ = writeln!(
+            s,
+            "- {} trolley, Hs {} m, {} sea: {} of {}; first: {why}",
+            r.trolley,
+            r.hs,
+            r.sea,
+            r.stopped,
+            seeds.len()
+        );
+        listed.push(key);
     }
     s
 }

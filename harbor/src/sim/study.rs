@@ -129,9 +129,13 @@ pub struct SigmaRow {
     pub unit: String,
     /// From the linear model (frequency domain).
     pub spectral: f64,
-    /// Mean over the seeds of the standard deviation of the nonlinear run, and its range.
+    /// Mean over the seeds of the standard deviation of the nonlinear run, and its range
+    /// (over the runs that did not stop).
     pub time_domain: f64,
     pub time_range: (f64, f64),
+    /// The runs of this sea that stopped, with the first reason.
+    pub stopped: usize,
+    pub reason: Option<String>,
 }
 
 impl SigmaRow {
@@ -185,19 +189,25 @@ pub fn linear_against_time_domain(
                         .map_err(|e: RunError| format!("{} sea, seed {seed}: {e}", SEAS[i].0))
                 })
                 .collect();
-            let runs: Vec<super::run::Record> = runs.into_iter().collect::<Result<_, _>>()?;
             for (i, &(sea, heading, _, _)) in SEAS.iter().enumerate() {
+                let mine: Vec<&Result<super::run::Record, String>> = jobs
+                    .iter()
+                    .zip(&runs)
+                    .filter(|((k, _), _)| *k == i)
+                    .map(|(_, r)| r)
+                    .collect();
+                let stopped = mine.iter().filter(|r| r.is_err()).count();
+                let reason = mine.iter().find_map(|r| r.as_ref().err().cloned());
                 for (j, c) in lm.coordinates.iter().enumerate() {
                     let scale = if c.unit.starts_with("rad") {
                         180.0 / std::f64::consts::PI
                     } else {
                         1.0
                     };
-                    let stds: Vec<f64> = jobs
+                    let stds: Vec<f64> = mine
                         .iter()
-                        .zip(&runs)
-                        .filter(|((k, _), _)| *k == i)
-                        .map(|(_, r)| r.stat(&c.name).map_or(0.0, |s| scale * s.std()))
+                        .filter_map(|r| r.as_ref().ok())
+                        .map(|r| r.stat(&c.name).map_or(0.0, |s| scale * s.std()))
                         .collect();
                     let n = stds.len().max(1) as f64;
                     rows.push(SigmaRow {
@@ -217,6 +227,8 @@ pub fn linear_against_time_domain(
                             stds.iter().copied().fold(f64::INFINITY, f64::min),
                             stds.iter().copied().fold(0.0, f64::max),
                         ),
+                        stopped,
+                        reason: reason.clone(),
                     });
                 }
             }
