@@ -6,7 +6,10 @@
 //! oracle generalizes the rope to a chain of `K` massive links (link `k` hangs from the end of
 //! link `k - 1` with its own inertial angles `(theta_k, delta_k)`), with `K = 1` the paper's
 //! model. Coordinates are `q = (y, theta_1, delta_1, ..., theta_K, delta_K)` for the free
-//! trolley and `q = (theta_1, delta_1, ...)` for the held one (`y` a parameter).
+//! trolley and `q = (theta_1, delta_1, ...)` for the held one (`y` a parameter). With the
+//! gantry driven ([`Crane::with_gantry`]) its position `x` along the ship's x axis comes
+//! first, `q = (x, y, theta_1, ...)`, and its moving mass `m_g` is one more point, at
+//! `(x, 0, h)` in the ship frame.
 //!
 //! The ship moves in six degrees of freedom ([`ShipState`]); the rope length may be prescribed
 //! in time ([`Hoist`], with `l'` and `l''`): the links then keep their proportions, link `k`
@@ -29,10 +32,11 @@
 //!   own quadratic paths ([`Prescribed::advanced`]): Richardson-extrapolated with
 //!   [`TIME_STEP`], shrunk for large accelerations ([`time_step`]).
 //! * `dL/dq_i`: Richardson-extrapolated with [`COORDINATE_STEP`].
-//! * `Q_i`, the generalized force ([`Crane::generalized_forces`]): the virtual work of the
+//! * `Q_i`, the generalized force ([`Crane::generalized_forces_xy`]): the virtual work of the
 //!   trolley force, `f_y e_boom . dp_T/dq_i` (a central difference of the trolley position,
 //!   exact: it is linear in `y` and does not depend on the sway angles), and
-//!   `-dD/dq_i'` (a central difference of the quadratic `D`, exact up to round-off).
+//!   `-dD/dq_i'` (a central difference of the quadratic `D`, exact up to round-off); the
+//!   gantry's force `f_x` likewise, `f_x e_x . dp_G/dq_i` at the gantry's point `p_G`.
 //!
 //! See [`crate::fd`] for the error model and [`Crane::residual_tolerance`] for the tolerance
 //! derived from it.
@@ -106,8 +110,12 @@ pub struct Crane {
     pub m_t: f64,
     /// Crane height `h` (trolley's z in the ship frame).
     pub h: f64,
-    /// Gantry position `x` (trolley's x in the ship frame).
+    /// Gantry position `x` (trolley's x in the ship frame), unless the gantry moves.
     pub x: f64,
+    /// `Some(m_g)`: the gantry runs along the ship's x axis as the first coordinate, its
+    /// moving mass `m_g` a point at `(x, 0, h)` in the ship frame, the trolley at `(x, y, h)`,
+    /// driven by `f_x` along the ship's x axis. `None`: the gantry stands at the parameter `x`.
+    pub gantry: Option<f64>,
     /// Gravity `g`.
     pub g: f64,
     pub trolley: Trolley,
@@ -126,6 +134,7 @@ impl Crane {
             h,
             x,
             g,
+            gantry: None,
             trolley: Trolley::Free,
             links: vec![Link {
                 mass: m_p,
@@ -148,22 +157,42 @@ impl Crane {
         Crane { damping: b, ..self }
     }
 
+    /// The same crane with the gantry driven along the ship's x axis, its moving mass `m_g`:
+    /// `q = (x, y, theta, delta)` for the free trolley.
+    pub fn with_gantry(self, m_g: f64) -> Crane {
+        Crane {
+            gantry: Some(m_g),
+            ..self
+        }
+    }
+
     /// Number of generalized coordinates.
     pub fn dof(&self) -> usize {
         self.offset() + 2 * self.links.len()
     }
 
+    /// The number of coordinates before the sway angles: the gantry's and the trolley's.
     fn offset(&self) -> usize {
-        match self.trolley {
-            Trolley::Free => 1,
-            Trolley::Held { .. } => 0,
+        self.gantry_offset() + usize::from(self.trolley == Trolley::Free)
+    }
+
+    fn gantry_offset(&self) -> usize {
+        usize::from(self.gantry.is_some())
+    }
+
+    /// Gantry position `x` and rate `x'` in the ship frame.
+    fn gantry_coordinate(&self, q: &DVector<f64>, q_d: &DVector<f64>) -> (f64, f64) {
+        match self.gantry {
+            Some(_) => (q[0], q_d[0]),
+            None => (self.x, 0.0),
         }
     }
 
     /// Trolley position `y` and rate `y'` in the ship frame.
     fn trolley_coordinate(&self, q: &DVector<f64>, q_d: &DVector<f64>) -> (f64, f64) {
+        let i = self.gantry_offset();
         match self.trolley {
-            Trolley::Free => (q[0], q_d[0]),
+            Trolley::Free => (q[i], q_d[i]),
             Trolley::Held { y } => (y, 0.0),
         }
     }
@@ -186,16 +215,22 @@ impl Crane {
         }
     }
 
-    /// Inertial positions: the trolley (eq. 6), then the end of each link (eq. 7 for `K = 1`).
+    /// Inertial positions: the trolley (eq. 6), then the end of each link (eq. 7 for `K = 1`),
+    /// then the gantry's moving mass if it moves.
     pub fn positions(&self, q: &DVector<f64>, s: &Prescribed) -> Vec<Vector3<f64>> {
         assert_eq!(q.len(), self.dof(), "wrong number of coordinates");
+        let (x, _) = self.gantry_coordinate(q, q);
         let (y, _) = self.trolley_coordinate(q, q);
-        let mut p = ship_transform(&s.ship) * Vector4::new(self.x, y, self.h, 1.0);
+        let t = ship_transform(&s.ship);
+        let mut p = t * Vector4::new(x, y, self.h, 1.0);
         let mut out = vec![xyz(&p)];
         for (k, (length, _)) in self.link_lengths(s).into_iter().enumerate() {
             let j = self.offset() + 2 * k;
             p += rope_direction(q[j], q[j + 1]) * length;
             out.push(xyz(&p));
+        }
+        if self.gantry.is_some() {
+            out.push(xyz(&(t * Vector4::new(x, 0.0, self.h, 1.0))));
         }
         out
     }
@@ -209,9 +244,10 @@ impl Crane {
     ) -> Vec<Vector3<f64>> {
         assert_eq!(q.len(), self.dof(), "wrong number of coordinates");
         assert_eq!(q_d.len(), self.dof(), "wrong number of velocities");
+        let (x, x_d) = self.gantry_coordinate(q, q_d);
         let (y, y_d) = self.trolley_coordinate(q, q_d);
-        let mut v = ship_transform_rate(&s.ship) * Vector4::new(self.x, y, self.h, 1.0)
-            + ship_transform(&s.ship) * Vector4::new(0.0, y_d, 0.0, 0.0);
+        let (t, t_d) = (ship_transform(&s.ship), ship_transform_rate(&s.ship));
+        let mut v = t_d * Vector4::new(x, y, self.h, 1.0) + t * Vector4::new(x_d, y_d, 0.0, 0.0);
         let mut out = vec![xyz(&v)];
         for (k, (length, length_d)) in self.link_lengths(s).into_iter().enumerate() {
             let j = self.offset() + 2 * k;
@@ -219,11 +255,18 @@ impl Crane {
                 + rope_direction(q[j], q[j + 1]) * length_d;
             out.push(xyz(&v));
         }
+        if self.gantry.is_some() {
+            out.push(xyz(
+                &(t_d * Vector4::new(x, 0.0, self.h, 1.0) + t * Vector4::new(x_d, 0.0, 0.0, 0.0))
+            ));
+        }
         out
     }
 
     fn masses(&self) -> impl Iterator<Item = f64> + '_ {
-        std::iter::once(self.m_t).chain(self.links.iter().map(|l| l.mass))
+        std::iter::once(self.m_t)
+            .chain(self.links.iter().map(|l| l.mass))
+            .chain(self.gantry)
     }
 
     /// Kinetic energy, eq. (10).
@@ -255,12 +298,8 @@ impl Crane {
         0.5 * self.damping * sway.norm_squared()
     }
 
-    /// The generalized forces `Q`: the virtual work of the force `f_y` pushing the trolley
-    /// along the boom (the ship's y axis, `T_n^s (0, 1, 0, 0)` in the inertial frame),
-    /// `Q_i = f_y e_boom . dp_T/dq_i`, and the dissipation's `-dD/dq_i'`. Both by central
-    /// differences: the trolley position is linear in the coordinates it depends on and `D`
-    /// is quadratic in the rates, so the differences are exact up to round-off. A held
-    /// trolley takes no work from `f_y` (its brake does).
+    /// The generalized forces `Q` with the trolley driven by `f_y` alone
+    /// ([`Crane::generalized_forces_xy`] with `f_x = 0`).
     pub fn generalized_forces(
         &self,
         q: &DVector<f64>,
@@ -268,17 +307,48 @@ impl Crane {
         s: &Prescribed,
         f_y: f64,
     ) -> DVector<f64> {
-        let boom = xyz(&(ship_transform(&s.ship) * Vector4::new(0.0, 1.0, 0.0, 0.0)));
-        let force = boom * f_y;
+        self.generalized_forces_xy(q, q_d, s, 0.0, f_y)
+    }
+
+    /// The generalized forces `Q`: the virtual work of the force `f_y` pushing the trolley
+    /// along the boom (the ship's y axis, `T_n^s (0, 1, 0, 0)` in the inertial frame) and of
+    /// `f_x` pushing the gantry along the ship's x axis, `Q_i = f_y e_y . dp_T/dq_i +
+    /// f_x e_x . dp_G/dq_i` (`p_G` the gantry's point; the drives' reactions act on the
+    /// gantry across the boom and on the ship, and do no virtual work), and the dissipation's
+    /// `-dD/dq_i'`. By central differences: the positions are linear in the coordinates they
+    /// depend on and `D` is quadratic in the rates, so the differences are exact up to
+    /// round-off. A held trolley takes no work from `f_y` (its brake does), a standing
+    /// gantry none from `f_x`.
+    pub fn generalized_forces_xy(
+        &self,
+        q: &DVector<f64>,
+        q_d: &DVector<f64>,
+        s: &Prescribed,
+        f_x: f64,
+        f_y: f64,
+    ) -> DVector<f64> {
+        let t = ship_transform(&s.ship);
+        let e_x = xyz(&(t * Vector4::new(1.0, 0.0, 0.0, 0.0)));
+        let e_y = xyz(&(t * Vector4::new(0.0, 1.0, 0.0, 0.0)));
+        let h = self.h;
+        let points = |q: &DVector<f64>| {
+            let (x, _) = self.gantry_coordinate(q, q);
+            let (y, _) = self.trolley_coordinate(q, q);
+            (
+                xyz(&(t * Vector4::new(x, y, h, 1.0))),
+                xyz(&(t * Vector4::new(x, 0.0, h, 1.0))),
+            )
+        };
         DVector::from_fn(self.dof(), |i, _| {
-            let trolley = |e: f64| {
+            let at = |e: f64| {
                 let mut qe = q.clone();
                 qe[i] += e;
-                self.positions(&qe, s)[0]
+                points(&qe)
             };
             // a unit step: exact for the linear dependence, least round-off
-            let e = 1.0;
-            let work = force.dot(&((trolley(e) - trolley(-e)) / (2.0 * e)));
+            let ((t_plus, g_plus), (t_minus, g_minus)) = (at(1.0), at(-1.0));
+            let work = f_y * e_y.dot(&((t_plus - t_minus) / 2.0))
+                + f_x * e_x.dot(&((g_plus - g_minus) / 2.0));
             let dissipative = fd::central(
                 |e| {
                     let mut v = q_d.clone();
@@ -439,7 +509,7 @@ mod tests {
     //! and damping: translation as a tilt of gravity, the rotating frame of a yawing ship,
     //! the pendulum of varying length, the damping forces, and d'Alembert's form of
     //! Lagrange's equations, `sum_b m_b (a_b + g e_z) . dp_b/dq_i = Q_i`, written out by hand
-    //! for a level ship translating and yawing, with the rope hoisted.
+    //! for a level ship translating and yawing, with the rope hoisted and the gantry driven.
 
     use super::*;
     use crate::kinematics::{Hoist, ShipState};
@@ -704,6 +774,7 @@ mod tests {
                     h: 3.0,
                     x: 1.0,
                     g,
+                    gantry: None,
                     trolley: Trolley::Held { y: 0.5 },
                     links: vec![
                         Link {
@@ -927,15 +998,8 @@ mod tests {
 
     /// Lagrange's equations in d'Alembert's form for the free trolley with one link on a
     /// level ship (surge, sway, heave and yaw at any rates and accelerations), the rope
-    /// hoisted, the sway damped and f_y on the trolley:
-    /// row_i = m_t a_T . dp_T/dq_i + m_p (a_L + g e_z) . dp_L/dq_i - Q_i, with
-    /// * the boom e_b = Rz(chi) e_y = (-sin chi, cos chi, 0), dp_T/dy = dp_L/dy = e_b,
-    /// * a_T = (x_s'', y_s'', z'') + Rz(chi) (-2 chi' y' - chi'' y - chi'^2 x,
-    ///   y'' + chi'' x - chi'^2 y, 0) (the point (x, y, h) of a frame turning at chi'),
-    /// * a_L = a_T + l'' d + 2 l' d' + l d'' for the direction d of eq. (7),
-    /// * dp_L/dth = l dd/dth = l (sin th sin de, cos th, sin th cos de),
-    ///   dp_L/dde = l (-cos th cos de, 0, cos th sin de),
-    /// * Q = (f_y, -b th', -b de').
+    /// hoisted, the sway damped and f_y on the trolley: [`dalembert_gantry`] with the gantry
+    /// standing at `x`, its row dropped.
     #[allow(clippy::too_many_arguments)]
     fn dalembert(
         m_t: f64,
@@ -950,26 +1014,71 @@ mod tests {
         hoist: &Hoist,
         f_y: f64,
     ) -> DVector<f64> {
-        let (y, th, de) = (q[0], q[1], q[2]);
-        let (yd, thd, ded) = (qd[0], qd[1], qd[2]);
-        let (ydd, thdd, dedd) = (qdd[0], qdd[1], qdd[2]);
+        let with_x = |v: &DVector<f64>, x: f64| dv(&[x, v[0], v[1], v[2]]);
+        let (q, qd, qdd) = (with_x(q, x), with_x(qd, 0.0), with_x(qdd, 0.0));
+        let masses = (0.0, m_t, m_p);
+        let rows = dalembert_gantry(masses, g, b, &q, &qd, &qdd, s, hoist, (0.0, f_y));
+        rows.rows(1, 3).into_owned()
+    }
+
+    /// Lagrange's equations in d'Alembert's form for the gantry x and the free trolley y with
+    /// one link on a level ship (surge, sway, heave and yaw at any rates and accelerations),
+    /// the rope hoisted, the sway damped, f_x on the gantry and f_y on the trolley:
+    /// row_i = m_g a_G . dp_G/dq_i + m_t a_T . dp_T/dq_i + m_p (a_L + g e_z) . dp_L/dq_i - Q_i,
+    /// q = (x, y, theta, delta), masses (m_g, m_t, m_p), with
+    /// * the ship's axes e_x = Rz(chi) e_x = (cos chi, sin chi, 0) and the boom
+    ///   e_b = Rz(chi) e_y = (-sin chi, cos chi, 0); dp/dx = e_x and dp/dy = e_b for the
+    ///   points that move with them (G: x only; T and L: both),
+    /// * a point (x, y, h) of a frame turning at chi' accelerating at (x_s'', y_s'', z'') +
+    ///   Rz(chi) (x'' - 2 chi' y' - chi'' y - chi'^2 x, y'' + 2 chi' x' + chi'' x - chi'^2 y, 0):
+    ///   the trolley's a_T, and the gantry's a_G with y = 0,
+    /// * a_L = a_T + l'' d + 2 l' d' + l d'' for the direction d of eq. (7),
+    /// * dp_L/dth = l dd/dth = l (sin th sin de, cos th, sin th cos de),
+    ///   dp_L/dde = l (-cos th cos de, 0, cos th sin de),
+    /// * Q = (f_x, f_y, -b th', -b de').
+    #[allow(clippy::too_many_arguments)]
+    fn dalembert_gantry(
+        (m_g, m_t, m_p): (f64, f64, f64),
+        g: f64,
+        b: f64,
+        q: &DVector<f64>,
+        qd: &DVector<f64>,
+        qdd: &DVector<f64>,
+        s: &ShipState,
+        hoist: &Hoist,
+        (f_x, f_y): (f64, f64),
+    ) -> DVector<f64> {
+        let (x, y, th, de) = (q[0], q[1], q[2], q[3]);
+        let (xd, yd, thd, ded) = (qd[0], qd[1], qd[2], qd[3]);
+        let (xdd, ydd, thdd, dedd) = (qdd[0], qdd[1], qdd[2], qdd[3]);
         let (sc, cc) = s.chi.sin_cos();
         let (w, wd) = (s.chi_d, s.chi_dd);
-        let rel = (-2.0 * w * yd - wd * y - w * w * x, ydd + wd * x - w * w * y);
-        let a_t = Vector3::new(
-            s.x_s_dd + cc * rel.0 - sc * rel.1,
-            s.y_s_dd + sc * rel.0 + cc * rel.1,
-            s.z_dd,
-        );
+        let inertial = |rel: (f64, f64)| {
+            Vector3::new(
+                s.x_s_dd + cc * rel.0 - sc * rel.1,
+                s.y_s_dd + sc * rel.0 + cc * rel.1,
+                s.z_dd,
+            )
+        };
+        let turning = |y: f64, yd: f64, ydd: f64| {
+            (
+                xdd - 2.0 * w * yd - wd * y - w * w * x,
+                ydd + 2.0 * w * xd + wd * x - w * w * y,
+            )
+        };
+        let a_t = inertial(turning(y, yd, ydd));
+        let a_g = inertial(turning(0.0, 0.0, 0.0));
         let [d, d1, d2] = direction_rates(th, de, thd, ded, thdd, dedd);
         let Hoist { l, l_d, l_dd } = *hoist;
         let a_l = a_t + d * l_dd + d1 * (2.0 * l_d) + d2 * l + Vector3::new(0.0, 0.0, g);
+        let e_x = Vector3::new(cc, sc, 0.0);
         let boom = Vector3::new(-sc, cc, 0.0);
         let (st, ct) = th.sin_cos();
         let (sd, cd) = de.sin_cos();
         let dth = Vector3::new(st * sd, ct, st * cd) * l;
         let dde = Vector3::new(-ct * cd, 0.0, ct * sd) * l;
         dv(&[
+            m_g * a_g.dot(&e_x) + m_t * a_t.dot(&e_x) + m_p * a_l.dot(&e_x) - f_x,
             m_t * a_t.dot(&boom) + m_p * a_l.dot(&boom) - f_y,
             m_p * a_l.dot(&dth) + b * thd,
             m_p * a_l.dot(&dde) + b * ded,
@@ -1008,6 +1117,36 @@ mod tests {
                 let f = c.generalized_forces(&q, &qd, &s, f_y);
                 let tol = c.residual_tolerance(&q, &qd, &qdd, &s, &f);
                 assert_within("d'Alembert", &got, &want, &tol);
+            },
+        );
+    }
+
+    #[test]
+    fn dalemberts_form_with_the_gantry_driven() {
+        // the gantry's coordinate, mass and drive: x'' and the Coriolis term 2 chi' x' of the
+        // turning frame enter every point, m_g the gantry's row only
+        let strategy = (
+            (crane_strategy(), 0.0..1e5f64),
+            (state_strategy(), channel(20.0, 2.0, 5.0)),
+            (level_ship_strategy(), hoist_strategy()),
+            (0.0..1e6f64, -2e5..2e5f64, -2e5..2e5f64),
+        );
+        closed_form(
+            "d'Alembert, gantry driven, level ship, yaw, hoist, damping",
+            500,
+            strategy,
+            |((c, m_g), ((q, qd, qdd), x), (ship, hoist), (b, f_x, f_y))| {
+                let c = c.with_damping(b).with_gantry(m_g);
+                let s = Prescribed::hoisting(ship, hoist);
+                let with_x = |v: &DVector<f64>, x: f64| dv(&[x, v[0], v[1], v[2]]);
+                let (q, qd, qdd) = (with_x(&q, x.0), with_x(&qd, x.1), with_x(&qdd, x.2));
+                let masses = (m_g, c.m_t, c.links[0].mass);
+                let want =
+                    dalembert_gantry(masses, c.g, b, &q, &qd, &qdd, &ship, &hoist, (f_x, f_y));
+                let f = c.generalized_forces_xy(&q, &qd, &s, f_x, f_y);
+                let got = c.euler_lagrange(&q, &qd, &qdd, &s) - &f;
+                let tol = c.residual_tolerance(&q, &qd, &qdd, &s, &f);
+                assert_within("d'Alembert, gantry", &got, &want, &tol);
             },
         );
     }
@@ -1067,6 +1206,7 @@ mod tests {
             h: 10.0,
             x: 2.0,
             g: 9.81,
+            gantry: None,
             trolley: Trolley::Free,
             links: vec![
                 Link {

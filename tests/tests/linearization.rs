@@ -40,9 +40,11 @@
 
 mod support;
 
-use harbor_eom::{EomError, Jacobians, Linearization, Model, crane, crane_held, crane6, linearize};
+use harbor_eom::{
+    EomError, Jacobians, Linearization, Model, crane, crane_gantry, crane_held, crane6, linearize,
+};
 use harbor_tests::fd;
-use nalgebra::{DMatrix, DVector, Vector2, Vector3};
+use nalgebra::{DMatrix, DVector, Vector2, Vector3, Vector4};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 use std::cell::Cell;
@@ -57,6 +59,7 @@ enum Kind {
     Crane(crane::Params),
     Held(crane_held::Params),
     Six(crane6::Params),
+    Gantry(crane_gantry::Params),
 }
 
 /// A model at one state, over the slices of [`Model`], with the coordinates it holds.
@@ -165,8 +168,20 @@ impl Point {
         }
     }
 
-    /// The same point with the trolley (coordinate 0) held still.
-    fn trolley_held(mut self) -> Point {
+    fn gantry(c: &CaseGantry) -> Point {
+        Point {
+            kind: Kind::Gantry(c.p),
+            q: c.q.as_slice().to_vec(),
+            q_d: c.q_d.as_slice().to_vec(),
+            s: slots6(&as_six(&c.s)),
+            u: vec![c.u.f_x, c.u.f_y],
+            held: vec![false; 4],
+        }
+    }
+
+    /// The same point with coordinate 0 held still: the trolley of crane and crane6, the
+    /// gantry of crane_gantry.
+    fn first_held(mut self) -> Point {
         self.held[0] = true;
         self.q_d[0] = 0.0;
         self
@@ -177,6 +192,7 @@ impl Point {
             Kind::Crane(p) => Box::new(*p),
             Kind::Held(p) => Box::new(*p),
             Kind::Six(p) => Box::new(*p),
+            Kind::Gantry(p) => Box::new(*p),
         }
     }
 
@@ -214,6 +230,16 @@ impl Point {
                     crane6::coriolis(p, &q, &qd, &s).as_slice(),
                     crane6::gravity(p, &q, &s).as_slice(),
                     crane6::excitation(p, &q, &qd, &s).as_slice(),
+                ])
+            }
+            Kind::Gantry(p) => {
+                let v4 = |v: &[f64]| Vector4::from_column_slice(v);
+                let (q, qd) = (v4(&self.q), v4(&self.q_d));
+                let s = as_gantry(&prescribed_of(&self.s));
+                sum(&[
+                    crane_gantry::coriolis(p, &q, &qd, &s).as_slice(),
+                    crane_gantry::gravity(p, &q, &s).as_slice(),
+                    crane_gantry::excitation(p, &q, &qd, &s).as_slice(),
                 ])
             }
         }
@@ -431,18 +457,38 @@ fn crane6_linearization_matches_finite_differences() {
 }
 
 #[test]
+fn crane_gantry_linearization_matches_finite_differences() {
+    run(
+        "crane_gantry: |linearization - FD| / tolerance",
+        500,
+        case_gantry(),
+        |c| agree(&Point::gantry(&c)),
+    );
+}
+
+#[test]
+fn crane_gantry_with_the_gantry_held_matches_finite_differences() {
+    run(
+        "crane_gantry, x held: |linearization - FD| / tolerance",
+        300,
+        case_gantry(),
+        |c| agree(&Point::gantry(&c).first_held()),
+    );
+}
+
+#[test]
 fn linearizations_with_the_trolley_held_match_finite_differences() {
     run(
         "crane, y held: |linearization - FD| / tolerance",
         300,
         case(),
-        |c| agree(&Point::crane(&c).trolley_held()),
+        |c| agree(&Point::crane(&c).first_held()),
     );
     run(
         "crane6, y held: |linearization - FD| / tolerance",
         300,
         case6(),
-        |c| agree(&Point::six(&c).trolley_held()),
+        |c| agree(&Point::six(&c).first_held()),
     );
 }
 
@@ -931,6 +977,20 @@ fn defaults() -> Vec<(Box<dyn Model>, Point)> {
         },
         u: crane6::Inputs { f_y: 1e3 },
     };
+    let cg = CaseGantry {
+        p: crane_gantry::Params {
+            b: 1e4,
+            ..Default::default()
+        },
+        q: Vector4::new(5.0, c.q[0], c.q[1], c.q[2]),
+        q_d: Vector4::new(0.2, c.q_d[0], c.q_d[1], c.q_d[2]),
+        q_dd: Vector4::zeros(),
+        s: as_gantry(&c6.s),
+        u: crane_gantry::Inputs {
+            f_x: -2e3,
+            f_y: 1e3,
+        },
+    };
     vec![
         (harbor_eom::model("crane").expect("crane"), Point::crane(&c)),
         (
@@ -940,6 +1000,10 @@ fn defaults() -> Vec<(Box<dyn Model>, Point)> {
         (
             harbor_eom::model("crane6").expect("crane6"),
             Point::six(&c6),
+        ),
+        (
+            harbor_eom::model("crane_gantry").expect("crane_gantry"),
+            Point::gantry(&cg),
         ),
     ]
 }
@@ -976,9 +1040,7 @@ fn every_model_is_found_by_name() {
     assert!(harbor_eom::model("crane7").is_none());
     assert!(harbor_eom::model("").is_none());
     let names: Vec<&str> = defaults().iter().map(|(m, _)| m.name()).collect();
-    // The models checked here come first; crane_gantry (four coordinates) is checked in
-    // its own tests.
-    assert_eq!(names[..], harbor_eom::MODELS[..names.len()]);
+    assert_eq!(names[..], harbor_eom::MODELS[..]);
     for name in harbor_eom::MODELS {
         assert_eq!(harbor_eom::model(name).map(|m| m.name()), Some(name));
     }
@@ -1298,6 +1360,17 @@ fn huge_rates_are_overflow() {
                     &crane6::Inputs { f_y: q.u[0] },
                 )
                 .map(|_| ()),
+                Kind::Gantry(c) => crane_gantry::accelerations(
+                    c,
+                    &Vector4::from_column_slice(&q.q),
+                    &Vector4::from_column_slice(&q.q_d),
+                    &as_gantry(&prescribed_of(&q.s)),
+                    &crane_gantry::Inputs {
+                        f_x: q.u[0],
+                        f_y: q.u[1],
+                    },
+                )
+                .map(|_| ()),
             };
             assert!(
                 overflow(&typed, model.name()),
@@ -1323,6 +1396,17 @@ fn huge_rates_are_overflow() {
                     &v3(&q.q_d),
                     &prescribed_of(&q.s),
                     &crane6::Inputs { f_y: q.u[0] },
+                )
+                .map(|_| ()),
+                Kind::Gantry(c) => crane_gantry::linearization(
+                    c,
+                    &Vector4::from_column_slice(&q.q),
+                    &Vector4::from_column_slice(&q.q_d),
+                    &as_gantry(&prescribed_of(&q.s)),
+                    &crane_gantry::Inputs {
+                        f_x: q.u[0],
+                        f_y: q.u[1],
+                    },
                 )
                 .map(|_| ()),
             };

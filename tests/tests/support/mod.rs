@@ -409,3 +409,131 @@ impl Case6 {
         (r, tol)
     }
 }
+
+// ---------------------------------------------------------------------------------------
+// crane_gantry: crane6 with the gantry driven along the ship's x axis.
+
+use harbor_eom::crane_gantry;
+use nalgebra::Vector4;
+
+/// crane_gantry's prescribed motion (the same channels as crane6's) in crane6's type.
+pub fn as_six(s: &crane_gantry::Prescribed) -> crane6::Prescribed {
+    crane6::Prescribed {
+        x_s: s.x_s,
+        x_s_d: s.x_s_d,
+        x_s_dd: s.x_s_dd,
+        y_s: s.y_s,
+        y_s_d: s.y_s_d,
+        y_s_dd: s.y_s_dd,
+        z: s.z,
+        z_d: s.z_d,
+        z_dd: s.z_dd,
+        phi: s.phi,
+        phi_d: s.phi_d,
+        phi_dd: s.phi_dd,
+        psi: s.psi,
+        psi_d: s.psi_d,
+        psi_dd: s.psi_dd,
+        chi: s.chi,
+        chi_d: s.chi_d,
+        chi_dd: s.chi_dd,
+        l: s.l,
+        l_d: s.l_d,
+        l_dd: s.l_dd,
+    }
+}
+
+/// crane6's prescribed motion in crane_gantry's type.
+pub fn as_gantry(s: &crane6::Prescribed) -> crane_gantry::Prescribed {
+    crane_gantry::Prescribed {
+        x_s: s.x_s,
+        x_s_d: s.x_s_d,
+        x_s_dd: s.x_s_dd,
+        y_s: s.y_s,
+        y_s_d: s.y_s_d,
+        y_s_dd: s.y_s_dd,
+        z: s.z,
+        z_d: s.z_d,
+        z_dd: s.z_dd,
+        phi: s.phi,
+        phi_d: s.phi_d,
+        phi_dd: s.phi_dd,
+        psi: s.psi,
+        psi_d: s.psi_d,
+        psi_dd: s.psi_dd,
+        chi: s.chi,
+        chi_d: s.chi_d,
+        chi_dd: s.chi_dd,
+        l: s.l,
+        l_d: s.l_d,
+        l_dd: s.l_dd,
+    }
+}
+
+/// The oracle of crane_gantry: crane6's with the gantry's coordinate and mass.
+pub fn oracle_gantry(p: &crane_gantry::Params) -> Crane {
+    Crane::free(p.m_t, p.m_p, p.h, 1.0, 0.0, p.g)
+        .with_damping(p.b)
+        .with_gantry(p.m_g)
+}
+
+pub fn dv4(v: &Vector4<f64>) -> DVector<f64> {
+    DVector::from_column_slice(v.as_slice())
+}
+
+/// A random case of crane_gantry.
+#[derive(Clone, Debug)]
+pub struct CaseGantry {
+    pub p: crane_gantry::Params,
+    pub q: Vector4<f64>,
+    pub q_d: Vector4<f64>,
+    pub q_dd: Vector4<f64>,
+    pub s: crane_gantry::Prescribed,
+    pub u: crane_gantry::Inputs,
+}
+
+/// A crane6 case (its `x` the gantry's position, within 20 m) with the gantry moving at up
+/// to 2 m/s and 5 m/s^2, its moving mass 0 to 100 t, and `f_x` within 200 kN.
+pub fn case_gantry() -> impl Strategy<Value = CaseGantry> {
+    (
+        case6(),
+        0.0..1e5f64,
+        (-2.0..2.0f64, -5.0..5.0f64),
+        -2e5..2e5f64,
+    )
+        .prop_map(|(c, m_g, (x_d, x_dd), f_x)| CaseGantry {
+            p: crane_gantry::Params {
+                m_g,
+                m_t: c.p.m_t,
+                m_p: c.p.m_p,
+                h: c.p.h,
+                g: c.p.g,
+                b: c.p.b,
+            },
+            q: Vector4::new(c.p.x, c.q[0], c.q[1], c.q[2]),
+            q_d: Vector4::new(x_d, c.q_d[0], c.q_d[1], c.q_d[2]),
+            q_dd: Vector4::new(x_dd, c.q_dd[0], c.q_dd[1], c.q_dd[2]),
+            s: as_gantry(&c.s),
+            u: crane_gantry::Inputs { f_x, f_y: c.u.f_y },
+        })
+}
+
+impl CaseGantry {
+    /// The generated `M q'' + c - f`.
+    pub fn generated_residual(&self) -> Vector4<f64> {
+        let (p, q, qd, s) = (&self.p, &self.q, &self.q_d, &self.s);
+        crane_gantry::mass_matrix(p, q, s) * self.q_dd + crane_gantry::bias(p, q, qd, s)
+            - crane_gantry::generalized_forces(p, qd, &self.u)
+    }
+
+    /// The oracle's `d/dt dL/dq' - dL/dq - Q` (the virtual work of `f_x` and `f_y` and
+    /// `-dD/dq'`) and the per-row tolerance.
+    pub fn oracle_residual(&self, oracle: &Crane) -> (DVector<f64>, DVector<f64>) {
+        let (q, qd, qdd) = (dv4(&self.q), dv4(&self.q_d), dv4(&self.q_dd));
+        let s = prescribed6(&as_six(&self.s));
+        let f = oracle.generalized_forces_xy(&q, &qd, &s, self.u.f_x, self.u.f_y);
+        let r = oracle.euler_lagrange(&q, &qd, &qdd, &s) - &f;
+        let tol = oracle.residual_tolerance(&q, &qd, &qdd, &s, &f);
+        (r, tol)
+    }
+}
