@@ -59,13 +59,19 @@ fn with(f: &[(Expr, i32)], extra: Expr, x: i32) -> Vec<(Expr, i32)> {
     v
 }
 
+thread_local! {
+    static CACHE: std::cell::RefCell<crate::hash::FastMap<Expr, Expr>> =
+        std::cell::RefCell::new(Default::default());
+}
+
+/// Empties this thread's memo of [`compact`].
+pub(crate) fn clear_cache() {
+    CACHE.with(|c| *c.borrow_mut() = Default::default());
+}
+
 /// Recombine a normal-form sum into sines and cosines of sums and differences of angles.
 /// Results are cached per expression (per thread).
 pub fn compact(e: Expr) -> Expr {
-    thread_local! {
-        static CACHE: std::cell::RefCell<crate::hash::FastMap<Expr, Expr>> =
-            std::cell::RefCell::new(Default::default());
-    }
     if let Some(r) = CACHE.with(|c| c.borrow().get(&e).copied()) {
         return r;
     }

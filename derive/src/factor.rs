@@ -12,13 +12,19 @@ use crate::rational::Rational;
 
 type Term = (Vec<(Expr, i32)>, Rational);
 
+thread_local! {
+    static CACHE: std::cell::RefCell<crate::hash::FastMap<Expr, Expr>> =
+        std::cell::RefCell::new(Default::default());
+}
+
+/// Empties this thread's memo of [`horner`].
+pub(crate) fn clear_cache() {
+    CACHE.with(|c| *c.borrow_mut() = Default::default());
+}
+
 /// The expression rewritten as nested products and sums with fewer operations. Results are
 /// cached per expression (per thread).
 pub fn horner(e: Expr) -> Expr {
-    thread_local! {
-        static CACHE: std::cell::RefCell<crate::hash::FastMap<Expr, Expr>> =
-            std::cell::RefCell::new(Default::default());
-    }
     if let Some(r) = CACHE.with(|c| c.borrow().get(&e).copied()) {
         return r;
     }

@@ -49,3 +49,15 @@ pub use system::{
     Coordinate, ForcingParts, Input, Load, ModelError, Notes, Parameter, Prescribed, System,
     valid_identifier,
 };
+
+/// Empties this thread's memo tables of [`simplify`], [`compact`] and [`horner`].
+///
+/// For tests and for memory: the tables only ever save work (results do not depend on them),
+/// so a test can clear them to check that a result is recomputed the same, and a long-running
+/// program can clear them to release what they hold. Expressions stay valid (the arena of
+/// nodes is not touched).
+pub fn clear_caches() {
+    trig::clear_cache();
+    compact::clear_cache();
+    factor::clear_cache();
+}

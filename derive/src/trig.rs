@@ -44,6 +44,11 @@ pub fn simplify(e: Expr) -> Expr {
     r
 }
 
+/// Empties this thread's memo of [`simplify`].
+pub(crate) fn clear_cache() {
+    SIMPLIFIED.with(|m| *m.borrow_mut() = Default::default());
+}
+
 /// Whether `a` and `b` are equal as functions (their normal forms coincide).
 pub fn equivalent(a: Expr, b: Expr) -> bool {
     simplify(a - b).is_zero()

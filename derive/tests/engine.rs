@@ -4,7 +4,8 @@
 use std::collections::HashMap;
 
 use derive::{
-    Expr, Lowering, Output, SymbolKind, compact, diff, dt, eval, horner, lower, simplify,
+    Expr, Lowering, Output, SymbolKind, clear_caches, compact, diff, dt, eval, horner, lower,
+    simplify,
 };
 use proptest::prelude::*;
 
@@ -283,15 +284,49 @@ proptest! {
         prop_assert_eq!(simplify(c), s, "compact form has a different normal form");
     }
 
+    /// Idempotence that the memo cannot answer: `simplify` records `r -> r` for each result
+    /// `r`, so the caches are emptied before the result is simplified again.
     #[test]
-    fn simplify_is_idempotent_and_canonical(r in recipe(), q in recipe()) {
+    fn simplify_is_idempotent_on_fresh_caches(r in recipe()) {
+        let e = build(&r, &symbols());
+        let s = simplify(e);
+        clear_caches();
+        let again = simplify(s);
+        prop_assert_eq!(again, s, "the normal form {} simplifies to {}", s, again);
+        clear_caches();
+        prop_assert_eq!(simplify(e), s, "recomputed without the caches, {} changed", e);
+    }
+
+    /// The same recipe in another thread (another arena, with the symbols and an unrelated
+    /// expression made first, so the ids differ) prints the same normal form.
+    #[test]
+    fn simplify_is_the_same_in_a_fresh_thread(r in recipe(), decoy in recipe()) {
+        let here = format!("{}", simplify(build(&r, &symbols())));
+        let there = std::thread::spawn(move || {
+            let mut s: Vec<Expr> = NAMES.iter().rev().map(|n| Expr::parameter(n)).collect();
+            s.reverse();
+            let _ = simplify(build(&decoy, &s) + Expr::parameter("unrelated"));
+            format!("{}", simplify(build(&r, &s)))
+        })
+        .join()
+        .expect("the other thread does not panic");
+        prop_assert_eq!(there, here);
+    }
+
+    /// Algebraic laws whose two sides are different nodes before simplification.
+    #[test]
+    fn simplify_respects_the_laws_of_a_ring(r in recipe(), q in recipe(), p in recipe()) {
         let s = symbols();
-        let (a, b) = (build(&r, &s), build(&q, &s));
-        prop_assert_eq!(simplify(simplify(a)), simplify(a));
-        // a + b and b + a, a * b and b * a: one node, whatever the order of construction.
-        prop_assert_eq!(simplify(a + b), simplify(b + a));
+        let (a, b, c) = (build(&r, &s), build(&q, &s), build(&p, &s));
+        // Simplifying the parts first changes nothing.
+        prop_assert_eq!(simplify(a + b), simplify(simplify(a) + simplify(b)));
         prop_assert_eq!(simplify(a * b), simplify(simplify(b) * simplify(a)));
-        prop_assert_eq!(simplify(a - a), Expr::ZERO);
+        // Distributivity and a difference of squares (construction distributes nothing).
+        prop_assert_eq!(simplify(a * (b + c)), simplify(a * b + a * c));
+        prop_assert_eq!(
+            simplify((a + b) * (a - b) - (a.powi(2) - b.powi(2))),
+            Expr::ZERO
+        );
     }
 
     #[test]
