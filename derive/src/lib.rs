@@ -17,7 +17,7 @@ pub use calculus::{diff, dt, eval, subs};
 pub use expr::{Expr, Node, Symbol, SymbolKind, arena_len};
 pub use rational::Rational;
 pub use render::{common_factor, latex, latex_symbol, markdown};
-pub use trig::{equivalent, simplify};
+pub use trig::{MAX_ANGLE_MULTIPLE, equivalent, simplify};
 mod codegen;
 mod compact;
 mod emit;

@@ -1,15 +1,57 @@
 //! The trigonometric normal form: exact simplification that always terminates.
 //!
 //! [`simplify`] expands an expression into a polynomial over *atoms* with exact rational
-//! coefficients. The atoms are symbols (with integer, possibly negative, exponents), `sin` and
-//! `cos` of single symbols, and any other irreducible node (a `sin` of a non-linear argument,
-//! a negative power of a sum). Sines and cosines of integer combinations of symbols are
-//! expanded by the angle-addition formulas into atoms of the single symbols, and every
-//! product is reduced with `sin(a)^2 = 1 - cos(a)^2`, so each monomial carries `sin(a)` at most
-//! to the first power. That reduction only lowers degrees, so it terminates, and since the
-//! relations `sin(a)^2 + cos(a)^2 - 1` for distinct angles form a Groebner basis, the result is
-//! a normal form: two polynomial expressions in sines and cosines are equal as functions
-//! exactly when their normal forms are the same node. `M23 = 0` comes out as the literal zero.
+//! coefficients and rebuilds it with the canonical constructors, so equal polynomials are
+//! equal handles. `M23 = 0` comes out as the literal zero.
+//!
+//! # Angles
+//!
+//! The argument of a `sin` or `cos` is brought to normal form first. If that is an integer
+//! combination `n_0 + n_1 m_1 + ... + n_k m_k` of the constant 1 and of distinct monomials
+//! `m_i` of symbols (products of symbols with integer exponents: `theta`, `a b`, `l / m`), with
+//! every `|n_i| <= MAX_ANGLE_MULTIPLE` (8), it is expanded by the angle-addition formulas into a
+//! polynomial in `sin(m_i)`, `cos(m_i)`, `sin(1)` and `cos(1)`: each monomial is an angle unit
+//! and an integer offset is a multiple of the unit angle 1. So `sin(2 a b)` becomes
+//! `2 sin(a b) cos(a b)` and `sin(x + 1)` becomes `sin(x) cos(1) + cos(x) sin(1)`. The units are
+//! determined by the argument alone, so the expansion is canonical.
+//!
+//! Any other argument is kept whole: `sin(A)` and `cos(A)` are atoms, with `A` in normal form
+//! and the sign normalized (`sin(-A) = -sin(A)`). That covers rational multiples and offsets
+//! (`x / 2`, `x + 1/2`), multiples above the bound (`9 x`, `x + 9`) and arguments with
+//! anything but symbols in a monomial (`x + sin(y)`, `1 / (1 + x)`).
+//!
+//! # Atoms and reduction
+//!
+//! The atoms are the symbols (with integer, possibly negative, exponents), the sines and
+//! cosines above, and the negative powers `b^-k` of any `b` whose normal form is not a single
+//! monomial of symbols (`(2 l m)^-1` is `l^-1 m^-1 / 2`; `(1 + x)^-1` is an atom). Every product
+//! is reduced with `sin(A)^2 = 1 - cos(A)^2` for each sine atom, so each monomial carries
+//! `sin(A)` at most to the first power. The reduction only lowers degrees, so it terminates;
+//! the relations `sin(A)^2 + cos(A)^2 - 1` for distinct `A` have pairwise coprime leading
+//! monomials, so they form a Groebner basis and the reduced polynomial is unique.
+//!
+//! # Exact scope
+//!
+//! An expression is *in scope* when every `sin` and `cos` in it has an argument that is
+//! expanded (see Angles) and every negative power in it is of an expression whose normal form
+//! is a single monomial of symbols. For expressions `a` and `b` in scope, `simplify(a - b)` is
+//! the literal zero, and `simplify(a) == simplify(b)`, exactly when `a = b` as functions of
+//! real symbols (wherever both are defined). The reason: the symbols, the exponentials
+//! `e^(i m)` of distinct non-constant monomials `m` of symbols and the number `e^i` are
+//! algebraically independent (exponentials of distinct polynomial phases are linearly
+//! independent over the rational functions; `e^i` is transcendental by Lindemann's theorem),
+//! so the Pythagorean relations are the only relations among the atoms.
+//!
+//! Outside the scope the result is still exact (it has the value of the input), deterministic
+//! and idempotent, but it is not a normal form of the function. A kept-whole pair `sin(A)`,
+//! `cos(A)` is a new variable pair with only `sin(A)^2 + cos(A)^2 = 1` known, unrelated to the
+//! sines of other arguments; an inverse power of a sum is a new variable; an inverse power of
+//! a sine or cosine (`sin(x)^-1`) shares the sine's atom and cancels only against literally
+//! equal factors. So these pairs, equal as functions, keep different normal forms:
+//! `sin(x)` and `2 sin(x/2) cos(x/2)`; `sin(x + 1/2)` and `sin(x) cos(1/2) + cos(x) sin(1/2)`;
+//! `sin(9 x)` and `sin(8 x) cos(x) + cos(8 x) sin(x)`; `sin(x + sin(y))` and
+//! `sin(x) cos(sin(y)) + cos(x) sin(sin(y))`; `a / (a + b) + b / (a + b)` and `1`;
+//! `1 / sin(x) - sin(x)` and `cos(x)^2 / sin(x)`.
 
 use std::cell::RefCell;
 use std::collections::BTreeMap;
@@ -49,7 +91,9 @@ pub(crate) fn clear_cache() {
     SIMPLIFIED.with(|m| *m.borrow_mut() = Default::default());
 }
 
-/// Whether `a` and `b` are equal as functions (their normal forms coincide).
+/// Whether the normal forms of `a` and `b` coincide: for expressions in the scope of the
+/// module documentation, whether they are equal as functions. Outside it, `false` may also
+/// mean an identity the normal form does not know.
 pub fn equivalent(a: Expr, b: Expr) -> bool {
     simplify(a - b).is_zero()
 }
@@ -241,55 +285,41 @@ impl Ctx {
         atom(from_poly(&pb), x)
     }
 
-    /// `sin(arg)` (or `cos`): expanded by angle addition when `arg` is an integer
-    /// combination of symbols, an atom otherwise.
+    /// `sin(arg)` (or `cos`): expanded by angle addition when `arg` is an angle of the
+    /// scope (see [`angle_units`]), an atom otherwise.
     fn trig(&mut self, arg: Expr, is_sin: bool) -> Poly {
         let pa = self.poly_of(arg);
-        let mut linear: Vec<(Expr, i64)> = Vec::new();
-        let mut ok = !pa.is_empty();
-        for (m, c) in pa.iter() {
-            match m.as_slice() {
-                [(a, 1)]
-                    if c.is_integer() && matches!(&*Expr::from_id(*a).node(), Node::Sym(_)) =>
-                {
-                    linear.push((Expr::from_id(*a), c.numer() as i64))
-                }
-                _ => ok = false,
-            }
-        }
-        if !ok {
+        let Some(units) = angle_units(&pa) else {
             let a = from_poly(&pa);
             let e = if is_sin { a.sin() } else { a.cos() };
             // The constructors may have flipped a sign: sin(-x) = -sin(x).
             let (t, c) = e.split_coeff();
-            let mut p = atom(t, 1);
-            for v in p.values_mut() {
-                *v = c;
-            }
+            let mut p = Poly::new();
+            add_into(&mut p, vec![(t.id(), 1)], c);
             return p;
-        }
-        // (sin, cos) of the running sum of angles.
+        };
+        // (sin, cos) of the running sum of angles, starting from the angle zero.
         let mut s = constant(Rational::ZERO);
         let mut co = constant(Rational::ONE);
-        for (x, n) in linear {
-            let (sx, cx) = (atom(x.sin(), 1), atom(x.cos(), 1));
+        for (u, n) in units {
+            let (su, cu) = (atom(u.sin(), 1), atom(u.cos(), 1));
             let sign = if n < 0 {
                 Rational::MINUS_ONE
             } else {
                 Rational::ONE
             };
             for _ in 0..n.unsigned_abs() {
-                // sin(A + sign*x) = sA cx + sign cA sx ; cos(A + sign*x) = cA cx - sign sA sx
-                let s_cx = self.mul(&s, &cx);
-                let c_sx = self.mul(&co, &sx);
-                let c_cx = self.mul(&co, &cx);
-                let s_sx = self.mul(&s, &sx);
-                let mut ns = s_cx;
-                for (m, v) in c_sx {
+                // sin(A + sign*u) = sA cu + sign cA su ; cos(A + sign*u) = cA cu - sign sA su
+                let s_cu = self.mul(&s, &cu);
+                let c_su = self.mul(&co, &su);
+                let c_cu = self.mul(&co, &cu);
+                let s_su = self.mul(&s, &su);
+                let mut ns = s_cu;
+                for (m, v) in c_su {
                     add_into(&mut ns, m, v * sign);
                 }
-                let mut nc = c_cx;
-                for (m, v) in s_sx {
+                let mut nc = c_cu;
+                for (m, v) in s_su {
                     add_into(&mut nc, m, -(v * sign));
                 }
                 s = ns;
@@ -298,6 +328,46 @@ impl Ctx {
         }
         if is_sin { s } else { co }
     }
+}
+
+/// The largest multiple of one angle unit that angle addition expands: `sin(8 x)` is a
+/// polynomial in `sin(x)` and `cos(x)`, `sin(9 x)` is an atom, and so is `sin(x + 9)`.
+///
+/// The expansion of `cos(n x)` has coefficients whose magnitudes add up to about
+/// `(1 + sqrt 2)^n / 2` (577 for n = 8): a larger bound would trade exact rational
+/// coefficients for overflow (`cos(64)` alone has a coefficient of `2^63`) and the evaluation
+/// of the expanded form for lost digits. The bound depends on the argument alone, so the
+/// normal form stays canonical; it is part of the scope the module documentation states.
+pub const MAX_ANGLE_MULTIPLE: u32 = 8;
+
+/// An argument (in normal form) as an integer combination of angle units, if it is one: each
+/// monomial of symbols (with integer exponents, `theta`, `a b`, `l / m`) is a unit, and so is
+/// the constant 1, so `2 a b - theta + 3` is `2 (a b) - theta + 3 (1)`. Every coefficient
+/// must be an integer of magnitude at most [`MAX_ANGLE_MULTIPLE`]. The units are determined
+/// by the argument alone, so the expansion is canonical. The empty combination is the angle
+/// zero.
+fn angle_units(pa: &Poly) -> Option<Vec<(Expr, i64)>> {
+    let mut units = Vec::with_capacity(pa.len());
+    for (m, c) in pa.iter() {
+        if !c.is_integer() || c.numer().unsigned_abs() > u128::from(MAX_ANGLE_MULTIPLE) {
+            return None;
+        }
+        let unit = match m.as_slice() {
+            [] => Expr::ONE,
+            [(a, 1)] if is_symbol(*a) => Expr::from_id(*a),
+            _ if m.iter().all(|&(a, _)| is_symbol(a)) => {
+                Expr::product_of(m.iter().map(|&(a, x)| (Expr::from_id(a), x)))
+            }
+            _ => return None,
+        };
+        // In range by the check above.
+        units.push((unit, c.numer() as i64));
+    }
+    Some(units)
+}
+
+fn is_symbol(id: u32) -> bool {
+    matches!(&*Expr::from_id(id).node(), Node::Sym(_))
 }
 
 #[cfg(test)]
