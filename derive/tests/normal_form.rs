@@ -92,7 +92,8 @@ fn leaf() -> impl Strategy<Value = Recipe> {
         (-3i64..4).prop_map(Recipe::Int),
         (-3i64..4, 1i64..4).prop_map(|(p, q)| Recipe::Frac(p, q)),
         (0usize..4, -2i32..0).prop_map(|(i, n)| Recipe::Inv(i, n)),
-        (any::<bool>(), angle(2, 2)).prop_map(|(s, a)| Recipe::Trig(s, a)),
+        // Small angles: a product of a few expanded leaves is already hundreds of terms.
+        (any::<bool>(), angle(1, 1)).prop_map(|(s, a)| Recipe::Trig(s, a)),
     ]
 }
 
@@ -110,12 +111,25 @@ fn in_scope() -> impl Strategy<Value = Recipe> {
 
 /// Recipes that may leave the scope: sines of anything, inverses of sums.
 fn any_recipe() -> impl Strategy<Value = Recipe> {
-    leaf().prop_recursive(4, 24, 2, |inner| {
+    leaf().prop_recursive(3, 16, 2, |inner| {
         prop_oneof![
             (inner.clone(), inner.clone()).prop_map(|(a, b)| Recipe::Add(a.into(), b.into())),
             (inner.clone(), inner.clone()).prop_map(|(a, b)| Recipe::Sub(a.into(), b.into())),
             (inner.clone(), inner.clone()).prop_map(|(a, b)| Recipe::Mul(a.into(), b.into())),
             (inner.clone(), 0i32..3).prop_map(|(a, n)| Recipe::Pow(a.into(), n)),
+            (any::<bool>(), inner.clone()).prop_map(|(s, a)| Recipe::AnyTrig(s, a.into())),
+            inner.prop_map(|a| Recipe::Recip(a.into())),
+        ]
+    })
+}
+
+/// Small recipes of either kind, for identities that raise them to the fourth degree or take
+/// their sines.
+fn small_recipe() -> impl Strategy<Value = Recipe> {
+    leaf().prop_recursive(2, 6, 2, |inner| {
+        prop_oneof![
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| Recipe::Add(a.into(), b.into())),
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| Recipe::Mul(a.into(), b.into())),
             (any::<bool>(), inner.clone()).prop_map(|(s, a)| Recipe::AnyTrig(s, a.into())),
             inner.prop_map(|a| Recipe::Recip(a.into())),
         ]
@@ -221,8 +235,10 @@ proptest! {
     }
 
     /// Pythagoras holds for every argument, in scope or not: each sine atom knows its cosine.
+    /// (Small arguments: the sine of a polynomial in scope expands into a product of sums
+    /// per monomial, and the identity squares it.)
     #[test]
-    fn pythagoras_in_disguise_is_one(r in any_recipe(), q in any_recipe()) {
+    fn pythagoras_in_disguise_is_one(r in small_recipe(), q in small_recipe()) {
         let s = symbols();
         let (a, b) = (build(&r, &s), build(&q, &s));
         let (sa, ca, sb, cb) = (a.sin(), a.cos(), b.sin(), b.cos());
@@ -248,7 +264,7 @@ proptest! {
     /// arbitrary expressions, and on sines and cosines of different angles.
     #[test]
     fn products_of_sums_of_squares(
-        r in any_recipe(), q in any_recipe(), p in angle(2, 1), o in angle(2, 1)
+        r in small_recipe(), q in small_recipe(), p in angle(2, 1), o in angle(2, 1)
     ) {
         let s = symbols();
         let two_squares = |x: Expr, y: Expr, u: Expr, v: Expr| {
