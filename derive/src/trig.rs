@@ -13,7 +13,8 @@
 //! polynomial in `sin(m_i)`, `cos(m_i)`, `sin(1)` and `cos(1)`: each monomial is an angle unit
 //! and an integer offset is a multiple of the unit angle 1. So `sin(2 a b)` becomes
 //! `2 sin(a b) cos(a b)` and `sin(x + 1)` becomes `sin(x) cos(1) + cos(x) sin(1)`. The units are
-//! determined by the argument alone, so the expansion is canonical.
+//! determined by the argument alone, so the expansion is canonical. It can be large: the sine
+//! of a polynomial has a factor per monomial (`sin((1 + x + y)^2)`, six units, has 108 terms).
 //!
 //! Any other argument is kept whole: `sin(A)` and `cos(A)` are atoms, with `A` in normal form
 //! and the sign normalized (`sin(-A) = -sin(A)`). That covers rational multiples and offsets
