@@ -1587,6 +1587,7 @@ pub struct CrateSpec {
 }
 
 /// A generated crate: its files and the statistics of every emitted function.
+#[derive(Clone, Debug)]
 pub struct GeneratedCrate {
     /// `Cargo.toml`, `src/lib.rs`, `src/common.rs`, `src/trig.rs`, then per model
     /// `src/<model>.rs` and `equations/<model>.md`.
@@ -1632,14 +1633,17 @@ pub fn emit_crate(spec: &CrateSpec, systems: &[System]) -> Result<GeneratedCrate
     let mut stats = Vec::new();
     for sys in systems {
         let eom = sys.equations_of_motion()?;
-        let module = emit_system(sys, &eom, &header)?;
+        let module = sys.guarded("its module", || emit_system(sys, &eom, &header))?;
+        let equations = sys.guarded("its equations page", || {
+            Ok(crate::markdown(sys, &eom, &md_header))
+        })?;
         files.push(GeneratedFile {
             path: format!("src/{}.rs", module.name).into(),
             contents: module.source,
         });
         files.push(GeneratedFile {
             path: format!("equations/{}.md", module.name).into(),
-            contents: crate::markdown(sys, &eom, &md_header),
+            contents: equations,
         });
         stats.push((module.name, module.stats));
     }

@@ -345,7 +345,7 @@ impl System {
                 let (a, b) = (describe(*f), describe(*e));
                 return Err(self.error(
                     Some(id.clone()),
-                    format!("declared twice: as the {a} and as the {b}"),
+                    format!("declared twice: as {a} and as {b}"),
                 ));
             }
         }
@@ -475,7 +475,7 @@ impl System {
                 });
                 let message = match other {
                     Some((d, _)) => format!(
-                        "{} uses it as a {}, but it is declared as the {}",
+                        "{} uses it as a {}, but it is declared as {}",
                         allowed.what,
                         kind_name(s.kind),
                         describe(d)
@@ -543,6 +543,36 @@ impl System {
     /// Derive `M q'' + c = f` by Lagrange's method, after [`System::check`].
     pub fn equations_of_motion(&self) -> Result<EquationsOfMotion, ModelError> {
         self.check()?;
+        self.guarded("the equations of motion", || self.derive_checked())
+    }
+
+    /// Runs `step` of the engine on this model and turns a panic of the engine into an error
+    /// naming the model and the step: an expression that simplifies to zero used as a divisor
+    /// (`1 / (sin^2 x + cos^2 x - 1)`), or a coefficient beyond 128 bits (a power of a sum in
+    /// the hundreds). The engine's message says which; the default panic hook has printed it
+    /// with its place already. A model that cannot be derived fails at generation, loudly.
+    pub(crate) fn guarded<T>(
+        &self,
+        step: &str,
+        f: impl FnOnce() -> Result<T, ModelError>,
+    ) -> Result<T, ModelError> {
+        match std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)) {
+            Ok(result) => result,
+            Err(payload) => {
+                let why = payload
+                    .downcast_ref::<&str>()
+                    .map(|s| s.to_string())
+                    .or_else(|| payload.downcast_ref::<String>().cloned())
+                    .unwrap_or_else(|| "the engine stopped".into());
+                Err(self.error(
+                    Some(step.into()),
+                    format!("cannot be derived as written: {why}"),
+                ))
+            }
+        }
+    }
+
+    fn derive_checked(&self) -> Result<EquationsOfMotion, ModelError> {
         let parts = self.forcing_parts();
         let forcing: Vec<Expr> = parts
             .applied
@@ -553,6 +583,26 @@ impl System {
         let mut eom = LagrangesMethod::new(self.lagrangian(), &self.q(), &forcing)
             .form_lagranges_equations()
             .map_err(|m| self.error(None, m))?;
+        // T quadratic in the rates gives M(q, s): anything else is not a mass matrix.
+        for (i, row) in eom.mass_matrix.iter().enumerate() {
+            for (j, m) in row.iter().enumerate() {
+                let moving = m.free_symbols().into_iter().find(|e| {
+                    e.as_symbol()
+                        .is_some_and(|s| s.order > 0 || s.kind == SymbolKind::Input)
+                });
+                if let Some(e) = moving {
+                    return Err(self.error(
+                        Some(e.as_symbol().expect("a symbol").ident()),
+                        format!(
+                            "M{}{} depends on it: the kinetic energy must be a quadratic form \
+                             in the rates (of the coordinates and prescribed motions)",
+                            i + 1,
+                            j + 1
+                        ),
+                    ));
+                }
+            }
+        }
         for (i, c) in self.coordinates.iter().enumerate() {
             if eom.mass_matrix[i][i].is_zero() {
                 return Err(self.error(
