@@ -269,21 +269,23 @@ fn linear_md(
         seeds.len()
     );
     for r in rows {
+        let time = if r.completed() == 0 {
+            "no run completed".to_string()
+        } else {
+            format!(
+                "{:.4} ({:.4}-{:.4})",
+                r.time_domain, r.time_range.0, r.time_range.1
+            )
+        };
+        let ratio = match r.ratio() {
+            Some(x) => format!("{x:.3}"),
+            None if r.completed() == 0 => "-".into(),
+            None => format!("- (spectral below {})", study::NEGLIGIBLE_SIGMA),
+        };
         let _ = writeln!(
             s,
-            "| {} | {} | {} ({} deg) | {} ({}) | {:.4} | {:.4} ({:.4}-{:.4}) | {:.3} | {} |",
-            r.trolley,
-            r.hs,
-            r.sea,
-            r.heading,
-            r.coordinate,
-            r.unit,
-            r.spectral,
-            r.time_domain,
-            r.time_range.0,
-            r.time_range.1,
-            r.ratio(),
-            r.stopped
+            "| {} | {} | {} ({} deg) | {} ({}) | {:.4} | {time} | {ratio} | {} of {} |",
+            r.trolley, r.hs, r.sea, r.heading, r.coordinate, r.unit, r.spectral, r.stopped, r.runs
         );
     }
     // One line per sea whose runs stopped: every coordinate of that sea shares the reason.
@@ -300,11 +302,7 @@ fn linear_md(
         let _ = writeln!(
             s,
             "- {} trolley, Hs {} m, {} sea: {} of {}; first: {why}",
-            r.trolley,
-            r.hs,
-            r.sea,
-            r.stopped,
-            seeds.len()
+            r.trolley, r.hs, r.sea, r.stopped, r.runs
         );
         listed.push(key);
     }

@@ -133,15 +133,28 @@ pub struct SigmaRow {
     /// (over the runs that did not stop).
     pub time_domain: f64,
     pub time_range: (f64, f64),
-    /// The runs of this sea that stopped, with the first reason.
+    /// The runs of this sea (one per seed), those that stopped, and the first reason.
+    pub runs: usize,
     pub stopped: usize,
     pub reason: Option<String>,
 }
 
+/// Below this (in the row's display unit, deg or m) a sigma is zero for the comparison: a
+/// coordinate the sea does not excite (delta in a beam sea, theta in a heading sea), whose
+/// ratio would be one rounding error over another.
+pub const NEGLIGIBLE_SIGMA: f64 = 1e-4;
+
 impl SigmaRow {
-    /// time_domain / spectral.
-    pub fn ratio(&self) -> f64 {
-        self.time_domain / self.spectral
+    /// time_domain / spectral, when the spectral sigma is not negligible and some run of the
+    /// sea completed.
+    pub fn ratio(&self) -> Option<f64> {
+        (self.completed() > 0 && self.spectral >= NEGLIGIBLE_SIGMA)
+            .then(|| self.time_domain / self.spectral)
+    }
+
+    /// The number of runs that completed.
+    pub fn completed(&self) -> usize {
+        self.runs - self.stopped
     }
 }
 
@@ -207,9 +220,21 @@ pub fn linear_against_time_domain(
                     let stds: Vec<f64> = mine
                         .iter()
                         .filter_map(|r| r.as_ref().ok())
-                        .map(|r| r.stat(&c.name).map_or(0.0, |s| scale * s.std()))
-                        .collect();
+                        .map(|r| {
+                            r.stat(&c.name).map(|s| scale * s.std()).ok_or_else(|| {
+                                format!("a run of {} has no channel {}", sea, c.name)
+                            })
+                        })
+                        .collect::<Result<_, String>>()?;
                     let n = stds.len().max(1) as f64;
+                    let range = if stds.is_empty() {
+                        (0.0, 0.0)
+                    } else {
+                        (
+                            stds.iter().copied().fold(f64::INFINITY, f64::min),
+                            stds.iter().copied().fold(0.0, f64::max),
+                        )
+                    };
                     rows.push(SigmaRow {
                         trolley,
                         hs,
@@ -223,10 +248,8 @@ pub fn linear_against_time_domain(
                         },
                         spectral: scale * lin.headings[i].stats[j].sigma,
                         time_domain: stds.iter().sum::<f64>() / n,
-                        time_range: (
-                            stds.iter().copied().fold(f64::INFINITY, f64::min),
-                            stds.iter().copied().fold(0.0, f64::max),
-                        ),
+                        time_range: range,
+                        runs: mine.len(),
                         stopped,
                         reason: reason.clone(),
                     });
