@@ -178,7 +178,8 @@ fn robustness_md(
     let mut s = format!(
         "Model crane6, vessel: {vessel}, sea state 3 (Hs 0.88 m, Tp 7.5 s, ITTC), {components} \
          wave components, RK4 at 0.01 s, seeds 1 to {}; `harbor study robustness`. A \
-         configuration whose runs stopped is listed with the first reason.\n\n",
+         configuration where a run stopped is marked, its first reason listed below the \
+         verdicts.\n\n",
         seeds.len()
     );
     let Some((obs0, seas0)) = results.iter().find_map(|r| r.outcome.as_ref().ok()) else {
@@ -188,6 +189,7 @@ fn robustness_md(
     let head = "| trolley | ship motions | duration | zeta |";
     let rule = |n: usize| format!("\n|---|---|---|---|{}\n", "---|".repeat(n));
     s.push_str("Verdicts (seeds where the observation holds):\n\n");
+    let mut stopped: Vec<String> = Vec::new();
     s.push_str(head);
     for o in obs0 {
         let _ = write!(s, " {} |", o.id);
@@ -202,10 +204,18 @@ fn robustness_md(
                 }
             }
             Err(e) => {
-                let _ = write!(s, " stopped: {} |", e.replace('|', "/"));
+                stopped.push(e.replace('|', "/"));
+                let _ = write!(s, " stopped [{}] |", stopped.len());
+                s.push_str(&" - |".repeat(obs0.len() - 1));
             }
         }
         s.push('\n');
+    }
+    if !stopped.is_empty() {
+        s.push_str("\nThe first run that stopped, per configuration:\n\n");
+        for (k, why) in stopped.iter().enumerate() {
+            let _ = writeln!(s, "{}. {why}", k + 1);
+        }
     }
     s.push_str(
         "\nSway RMS (deg), mean over the seeds: theta / delta (delta's smallest-largest over the \
@@ -244,8 +254,21 @@ fn robustness_md(
             continue;
         };
         s.push_str(&config_cells(&r.config));
+        // a coordinate the sea does not excite has no ratio (one rounding over another)
+        let ratio = |rms: f64, r: f64| {
+            if rms < study::NEGLIGIBLE_SIGMA {
+                "-".to_string()
+            } else {
+                format!("{r:.2}")
+            }
+        };
         for sea in seas {
-            let _ = write!(s, " {:.2} / {:.2} |", sea.halves_theta, sea.halves_delta);
+            let _ = write!(
+                s,
+                " {} / {} |",
+                ratio(sea.rms_theta, sea.halves_theta),
+                ratio(sea.rms_delta, sea.halves_delta)
+            );
         }
         s.push('\n');
     }
