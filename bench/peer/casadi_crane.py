@@ -18,8 +18,15 @@ Inputs (the order of the Rust API):
 Outputs: M dense (n x n, column-major), c (n). Row i of M q'' + c is
 d/dt(dL/dq_i') - dL/dq_i, neither divided nor rescaled.
 
+For the crane it also generates, in a file of its own, the linearization that our
+`linearization` computes: `crane_casadi_lin(p, q, q_d, s, u) -> (A, B, E0, E1, E2, q_dd)`
+with u = (f_y), f = (f_y, 0, 0), q'' = solve(M, f - c) and the matrices as jacobians of
+x' = (q', q'') (see `build_linearization`), and `crane_casadi_jac(p, q, q_d, s, u)`, the
+partial derivatives of the residual that our `jacobians` returns; each also with `cse`.
+
 Usage: casadi_crane.py [--out DIR] [--kmax K] [--repeat R]
-Writes DIR/crane_casadi.c, DIR/crane_casadi.h, DIR/chain/chain_K.c and DIR/peer.json.
+Writes DIR/crane_casadi.c, DIR/crane_casadi.h, DIR/crane_casadi_lin.c (+ .h),
+DIR/chain/chain_K.c and DIR/peer.json.
 """
 
 import argparse
@@ -71,13 +78,16 @@ def trans_z(d):
     )
 
 
-def build(k_links, cse=False):
-    """Derive (M, c) for a chain of k_links links; returns the CasADi Function.
+def derive(k_links):
+    """Derive M and c for a chain of k_links links, as SX expressions.
 
     k_links = 1 is the paper's crane: rope of length l, point mass m_p at its end.
     For k_links = K each link has length l/K and a point mass m_p/K at its end; link j
     points along (l/K)(-cos th_j sin de_j, sin th_j, -cos th_j cos de_j) in the inertial
     frame, positions are cumulative from the trolley.
+
+    Returns a dict of the input symbols (p, q, q_d, s), the ship's pose, rates and
+    accelerations as vectors of entries of s (sp, sp_d, sp_dd), and M and c.
     """
     n = 1 + 2 * k_links
     p = ca.SX.sym("p", 6)
@@ -132,17 +142,113 @@ def build(k_links, cse=False):
         + ca.mtimes(ca.jacobian(dl_dqd, sp_d), sp_dd)
         - ca.gradient(lag, q)
     )
+    return {
+        "p": p,
+        "q": q,
+        "q_d": q_d,
+        "s": s,
+        "sp": sp,
+        "sp_d": sp_d,
+        "sp_dd": sp_dd,
+        "M": m_mat,
+        "c": c_vec,
+    }
+
+
+def build(k_links, cse=False):
+    """Derive (M, c) for a chain of k_links links (see `derive`); returns the CasADi
+    Function."""
+    d = derive(k_links)
     name = "crane_casadi" if k_links == 1 else f"chain{k_links}_casadi"
     if cse:
         name += "_cse"
     opts = {"cse": True} if cse else {}
     return ca.Function(
         name,
-        [p, q, q_d, s],
-        [ca.densify(m_mat), ca.densify(c_vec)],
+        [d["p"], d["q"], d["q_d"], d["s"]],
+        [ca.densify(d["M"]), ca.densify(d["c"])],
         ["p", "q", "q_d", "s"],
         ["M", "c"],
         opts,
+    )
+
+
+def crane_forces(d):
+    """The trolley force u = (f_y) and the generalized forces f = (f_y, 0, 0)."""
+    u = ca.SX.sym("u", 1)
+    f = ca.vertcat(u[0], ca.SX.zeros(d["q"].shape[0] - 1, 1))
+    return u, f
+
+
+def build_linearization(cse=False):
+    """The state-space matrices of the paper's crane, as a CasADi user gets them.
+
+    With x = (q, q') and q'' = solve(M, f - c) (CasADi's `solve` on SX, which for a
+    3 x 3 system forms the inverse by minor expansion), x' = (q', q''):
+    A = dx'/dx (6 x 6), B = dx'/df_y (6 x 1), E0, E1, E2 = dx'/d(z, phi, psi), its rates
+    and its accelerations (6 x 3 each), and q'' itself, all by `jacobian` of the
+    accelerations expression. Inputs (p, q, q_d, s, u).
+    """
+    d = derive(1)
+    u, f = crane_forces(d)
+    q, q_d = d["q"], d["q_d"]
+    q_dd = ca.solve(d["M"], f - d["c"])
+    x = ca.vertcat(q, q_d)
+    x_d = ca.vertcat(q_d, q_dd)
+    outs = [
+        ca.jacobian(x_d, x),
+        ca.jacobian(x_d, u),
+        ca.jacobian(x_d, d["sp"]),
+        ca.jacobian(x_d, d["sp_d"]),
+        ca.jacobian(x_d, d["sp_dd"]),
+        q_dd,
+    ]
+    name = "crane_casadi_lin_cse" if cse else "crane_casadi_lin"
+    return ca.Function(
+        name,
+        [d["p"], q, q_d, d["s"], u],
+        [ca.densify(o) for o in outs],
+        ["p", "q", "q_d", "s", "u"],
+        ["A", "B", "E0", "E1", "E2", "q_dd"],
+        {"cse": True} if cse else {},
+    )
+
+
+def build_jacobians(cse=False):
+    """The partial derivatives of the residual r = M q'' + c - f that our `jacobians`
+    returns, by `jacobian` in CasADi: M, c - f, d(c - f)/dq, /dq', /d(z, phi, psi), /d of
+    their rates and accelerations, /df_y, then dM/dq_k and dM/d(z, phi, psi)_k, each
+    n x n. Inputs (p, q, q_d, s, u)."""
+    d = derive(1)
+    u, f = crane_forces(d)
+    q, q_d, m = d["q"], d["q_d"], d["M"]
+    r = d["c"] - f
+    outs = [
+        m,
+        r,
+        ca.jacobian(r, q),
+        ca.jacobian(r, q_d),
+        ca.jacobian(r, d["sp"]),
+        ca.jacobian(r, d["sp_d"]),
+        ca.jacobian(r, d["sp_dd"]),
+        ca.jacobian(r, u),
+    ]
+    names = ["M", "c_minus_f", "r_q", "r_q_d", "r_s", "r_s_d", "r_s_dd", "r_u"]
+    for k in range(q.shape[0]):
+        outs.append(ca.jacobian(ca.vec(m), q[k]).reshape(m.shape))
+        names.append(f"M_q{k}")
+    sp = d["sp"]
+    for k in range(sp.shape[0]):
+        outs.append(ca.jacobian(ca.vec(m), sp[k]).reshape(m.shape))
+        names.append(f"M_s{k}")
+    name = "crane_casadi_jac_cse" if cse else "crane_casadi_jac"
+    return ca.Function(
+        name,
+        [d["p"], q, q_d, d["s"], u],
+        [ca.densify(o) for o in outs],
+        ["p", "q", "q_d", "s", "u"],
+        names,
+        {"cse": True} if cse else {},
     )
 
 
@@ -205,6 +311,29 @@ def main():
     t_emit, _ = timed(lambda: emit([f_plain], scratch, "emit_probe"), args.repeat)
     emit([f_plain, f_cse], out, "crane_casadi")
 
+    # The linearization of the crane (A, B, E0..E2, q'') and the residual's partial
+    # derivatives (what our `jacobians` returns), plain and with `cse`, in a file of their
+    # own so that crane_casadi.c stays as it is.
+    linearization = {}
+    lin_functions = []
+    for key, builder in [("lin", build_linearization), ("jac", build_jacobians)]:
+        t_d, f = timed(builder, args.repeat)
+        t_dc, fc = timed(lambda: builder(cse=True), args.repeat)
+        t_e, _ = timed(lambda: emit([f], scratch, "emit_probe"), args.repeat)
+        lin_functions += [f, fc]
+        linearization[key] = {
+            "function": f.name(),
+            "derive_s": t_d,
+            "emit_s": t_e,
+            "counts": op_counts(f),
+            "cse": {
+                "function": fc.name(),
+                "derive_s": t_dc,
+                "counts": op_counts(fc),
+            },
+        }
+    emit(lin_functions, out, "crane_casadi_lin")
+
     crane = {
         "function": "crane_casadi",
         "derive_s": t_derive,
@@ -255,6 +384,8 @@ def main():
         "outputs": {"M": "dense 3x3, column-major", "c": "3"},
         "c_file": "crane_casadi.c",
         "crane": crane,
+        "lin_c_file": "crane_casadi_lin.c",
+        "linearization": linearization,
         "chain": chain,
     }
     with open(os.path.join(out, "peer.json"), "w") as fh:
@@ -276,7 +407,26 @@ def main():
         f"{cc['sin_cos']} sin/cos, {cc['other_math']} other math "
         f"(derive {t_derive_cse * 1e3:.2f} ms)"
     )
-    print(f"  wrote {os.path.join(out, 'crane_casadi.c')} and peer.json")
+    for key, what in [("lin", "A, B, E, q''"), ("jac", "partial derivatives of r")]:
+        e = linearization[key]
+        c, cc = e["counts"], e["cse"]["counts"]
+        print(f"casadi {ca.__version__}: crane {what} ({e['function']})")
+        print(
+            f"  derive {e['derive_s'] * 1e3:.2f} ms (cse {e['cse']['derive_s'] * 1e3:.2f} ms), "
+            f"emit C {e['emit_s'] * 1e3:.2f} ms (median of {args.repeat})"
+        )
+        print(
+            f"  plain: {c['n_instructions']} instructions, {c['arithmetic']} arithmetic, "
+            f"{c['sin_cos']} sin/cos, {c['other_math']} other math"
+        )
+        print(
+            f"  cse:   {cc['n_instructions']} instructions, {cc['arithmetic']} arithmetic, "
+            f"{cc['sin_cos']} sin/cos, {cc['other_math']} other math"
+        )
+    print(
+        f"  wrote {os.path.join(out, 'crane_casadi.c')}, "
+        f"{os.path.join(out, 'crane_casadi_lin.c')} and peer.json"
+    )
 
 
 if __name__ == "__main__":

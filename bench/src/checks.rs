@@ -5,6 +5,7 @@
 //! and the peer against ours, entry by entry. Nothing is tuned to make them agree: a
 //! disagreement is reported with the entry and the worst sample.
 
+use std::collections::BTreeMap;
 use std::ops::Range;
 
 use crate::samples::Sample;
@@ -196,6 +197,89 @@ impl Agreement {
                     println!(
                         "      {}: rel. error {:.3e} at sample {}: {:.12e} vs {:.12e}",
                         self.names[k], w.0, w.1, w.2, w.3
+                    );
+                }
+            }
+        }
+        ok
+    }
+}
+
+/// Worst relative disagreement per entry over many samples, for outputs of any length
+/// (the linearization's): each entry has a name and a group (a row of one matrix, or one
+/// vector), and its error is relative to its own size with a floor of `floor` times the
+/// largest entry of its group in the same sample, so that structural zeros and entries
+/// that are small by cancellation compare sensibly.
+#[derive(Clone, Debug)]
+pub struct EntryAgreement {
+    pub label: String,
+    names: Vec<(String, usize)>,
+    floor: f64,
+    /// per entry: (worst relative error, sample index, value a, value b)
+    worst: Vec<(f64, usize, f64, f64)>,
+    pub samples: usize,
+}
+
+impl EntryAgreement {
+    pub fn new(label: impl Into<String>, names: Vec<(String, usize)>, floor: f64) -> Self {
+        let n = names.len();
+        EntryAgreement {
+            label: label.into(),
+            names,
+            floor,
+            worst: vec![(0.0, 0, 0.0, 0.0); n],
+            samples: 0,
+        }
+    }
+
+    pub fn add(&mut self, index: usize, a: &[f64], b: &[f64]) {
+        assert!(a.len() == self.names.len() && b.len() == self.names.len());
+        let mut scale: BTreeMap<usize, f64> = BTreeMap::new();
+        for (k, (_, g)) in self.names.iter().enumerate() {
+            let s = scale.entry(*g).or_insert(0.0);
+            *s = s.max(a[k].abs()).max(b[k].abs());
+        }
+        for k in 0..a.len() {
+            let floor = self.floor * scale[&self.names[k].1];
+            let den = a[k].abs().max(b[k].abs()).max(floor);
+            let err = if a[k] == b[k] {
+                0.0
+            } else if den > 0.0 {
+                (a[k] - b[k]).abs() / den
+            } else {
+                f64::INFINITY
+            };
+            // NaN counts as the worst possible.
+            let err = if err.is_nan() { f64::INFINITY } else { err };
+            if err > self.worst[k].0 {
+                self.worst[k] = (err, index, a[k], b[k]);
+            }
+        }
+        self.samples += 1;
+    }
+
+    /// The worst error over all entries.
+    pub fn max(&self) -> f64 {
+        self.worst.iter().map(|w| w.0).fold(0.0, f64::max)
+    }
+
+    /// Prints the result, and every entry above `tol` with its worst sample; returns
+    /// whether all entries are within `tol`.
+    pub fn report(&self, tol: f64) -> bool {
+        let ok = self.max() <= tol;
+        println!(
+            "  {:<60} {:>5} samples, max rel. error {:.2e}  {}",
+            self.label,
+            self.samples,
+            self.max(),
+            if ok { "ok" } else { "DISAGREE" }
+        );
+        if !ok {
+            for (k, w) in self.worst.iter().enumerate() {
+                if w.0 > tol {
+                    println!(
+                        "      {}: rel. error {:.3e} at sample {}: {:.12e} vs {:.12e}",
+                        self.names[k].0, w.0, w.1, w.2, w.3
                     );
                 }
             }

@@ -2,11 +2,16 @@
 //!
 //! The peer is CasADi's generated C for the same M and c (see `peer/casadi_crane.py`),
 //! compiled by `build.rs` when `peer/out/crane_casadi.c` exists (`cfg(peer_casadi)`).
-//! The binaries are `eom` (M + c and accelerations, ns per call) and `derive_scaling`
-//! (derive + emit time for a chain of K links, ours beside the peers).
+//! The peer of the linearization is CasADi's C for A, B, E and for the residual's partial
+//! derivatives (`peer/out/crane_casadi_lin.c`, `cfg(peer_casadi_lin)`).
+//! The binaries are `eom` (M + c and accelerations, ns per call), `linearization`
+//! (`linearization` and `jacobians`, ns per call) and `derive_scaling` (derive + emit time
+//! for a chain of K links, ours beside the peers).
 
 pub mod checks;
 pub mod eom;
+pub mod lin;
+pub mod lin_peer;
 #[cfg(harbor_crane)]
 pub mod ours;
 pub mod peer;

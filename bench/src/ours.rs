@@ -5,6 +5,7 @@ use harbor_eom::crane::{self, Inputs, Params};
 use nalgebra::{Matrix3, Vector3};
 
 use crate::checks::Eval;
+use crate::lin_peer::{JacOut, LinOut};
 use crate::samples::Sample;
 
 /// A sample in the types of the `harbor_eom` API, converted before timing.
@@ -75,4 +76,36 @@ fn to_eval(m: &Matrix3<f64>, c: &Vector3<f64>) -> Eval {
 /// `accelerations`, or None where it reports an error.
 pub fn accelerations(x: &OurSample) -> Option<Vector3<f64>> {
     crane::accelerations(&x.p, &x.q, &x.q_d, &x.s, &x.u).ok()
+}
+
+/// `linearization` in the layout of the CasADi peer (column-major blocks), or None where
+/// it reports an error.
+pub fn linearization(x: &OurSample) -> Option<LinOut> {
+    let l = crane::linearization(&x.p, &x.q, &x.q_d, &x.s, &x.u).ok()?;
+    assert_eq!(l.coordinates, [0, 1, 2], "nothing is held");
+    let mut o = LinOut::default();
+    o.a.copy_from_slice(l.a.as_slice());
+    o.b.copy_from_slice(l.b.as_slice());
+    for (e, le) in o.e.iter_mut().zip(&l.e) {
+        e.copy_from_slice(le.as_slice());
+    }
+    o.q_dd.copy_from_slice(l.q_dd.as_slice());
+    Some(o)
+}
+
+/// `jacobians` in the layout of the CasADi peer (column-major blocks).
+pub fn jacobians(x: &OurSample) -> JacOut {
+    let j = crane::jacobians(&x.p, &x.q, &x.q_d, &x.s, &x.u);
+    let mut o = JacOut::default();
+    o.m.copy_from_slice(j.m.as_slice());
+    o.c_minus_f.copy_from_slice(j.c_minus_f.as_slice());
+    o.q.copy_from_slice(j.q.as_slice());
+    o.q_d.copy_from_slice(j.q_d.as_slice());
+    for k in 0..3 {
+        o.s[k].copy_from_slice(j.s[k].as_slice());
+        o.m_q[k].copy_from_slice(j.m_q[k].as_slice());
+        o.m_s[k].copy_from_slice(j.m_s[k].as_slice());
+    }
+    o.u.copy_from_slice(j.u.as_slice());
+    o
 }

@@ -114,3 +114,28 @@ pub fn sympy_chain(r: &Value) -> Vec<SympyRow> {
         })
         .unwrap_or_default()
 }
+
+/// Prints what the peer reported for the crane's linearization and partial derivatives.
+pub fn print_linearization(r: &Value) {
+    let l = &r["linearization"];
+    if l.is_null() {
+        println!("CasADi peer report has no linearization (re-run bench/peer/setup.sh)");
+        return;
+    }
+    println!(
+        "CasADi {} (SX, C codegen; C compiled by build.rs at -O3):",
+        r["casadi_version"].as_str().unwrap_or("?")
+    );
+    for key in ["lin", "jac"] {
+        let e = &l[key];
+        println!(
+            "  {}: derive {:.2} ms (cse {:.2} ms), emit C {:.2} ms",
+            e["function"].as_str().unwrap_or("?"),
+            f(e, "derive_s") * 1e3,
+            f(&e["cse"], "derive_s") * 1e3,
+            f(e, "emit_s") * 1e3
+        );
+        println!("    plain: {}", counts_line(&e["counts"]));
+        println!("    cse:   {}", counts_line(&e["cse"]["counts"]));
+    }
+}

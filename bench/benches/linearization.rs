@@ -1,0 +1,16 @@
+//! `cargo bench -p bench`: the same as the `linearization` binary (no harness; options
+//! after `--`).
+
+fn main() {
+    let opt = match bench::eom::Options::from_args(std::env::args().skip(1)) {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("{e}");
+            std::process::exit(2);
+        }
+    };
+    if let Err(e) = bench::lin::run(opt) {
+        eprintln!("linearization: {e}");
+        std::process::exit(1);
+    }
+}
