@@ -32,7 +32,10 @@ pub const LIN_PEER_HELP: &str = "the CasADi peer of the linearization is missing
 here), then run this benchmark again (build.rs compiles the C)";
 
 const OURS_LIN: &str = "ours: linearization";
+const OURS_LIN_STATIC: &str = "ours: linearization_static (no heap)";
 const OURS_JAC: &str = "ours: jacobians alone";
+const OURS_JAC_STATIC: &str = "ours: jacobians_static alone (no heap)";
+const OURS_SOLVE_STATIC: &str = "ours: linearize_static alone (given jacobians)";
 
 /// The contender's name of a CasADi function.
 fn contender_name(kind: Kind, variant: Variant) -> String {
@@ -282,6 +285,7 @@ pub fn run(opt: Options) -> Result<(), String> {
     );
     let mut ok = check_peer(&samples);
     ok &= check_ours(&samples);
+    ok &= check_static_paths(&samples);
 
     let mut contenders: Vec<Contender<'_>> = Vec::new();
     add_ours(&mut contenders, &samples);
@@ -322,14 +326,74 @@ pub fn run(opt: Options) -> Result<(), String> {
     if lin_peer::AVAILABLE {
         println!("ratios CasADi / ours: median of per-round ratios (> 1 means ours is faster):");
         print_ratios(&stats, OURS_LIN, Kind::Lin, Some(3.0));
+        print_ratios(&stats, OURS_LIN_STATIC, Kind::Lin, Some(3.0));
         print_ratios(&stats, OURS_JAC, Kind::Lin, None);
         print_ratios(&stats, OURS_JAC, Kind::Jac, None);
+        print_ratios(&stats, OURS_JAC_STATIC, Kind::Jac, None);
     }
     if ok {
         Ok(())
     } else {
         Err("a check before timing failed (see above)".into())
     }
+}
+
+/// Ours, three ways, entry by entry: `linearization` (the static path, assembled), the
+/// dynamic path of the `Model` trait (`linearize` of `jacobians`) and `linearize_static`
+/// of `jacobians_static`. The last two must agree bit for bit (the same operations in the
+/// same order); the static path skips the mass terms where dM/dz is zero, which can change
+/// only the sign of a zero, so it must agree with `==`.
+#[cfg(harbor_crane)]
+fn check_static_paths(samples: &[Sample]) -> bool {
+    use crate::ours::OurSample;
+    use harbor_eom::{Linearization, Model, crane};
+    let entries = |l: &Linearization| -> Vec<f64> {
+        let mut v: Vec<f64> = l.a.iter().chain(l.b.iter()).copied().collect();
+        for e in &l.e {
+            v.extend(e.iter());
+        }
+        v.extend(l.q_dd.iter());
+        v
+    };
+    let (mut unequal, mut signed_zeros, mut bits, mut failed) = (0usize, 0usize, 0usize, 0usize);
+    for x in samples {
+        let o = OurSample::from(x);
+        let dynamic = o.p.linearization(&x.q, &x.q_d, &x.s, &[x.f_y], &[false; 3]);
+        let ours = crane::linearization(&o.p, &o.q, &o.q_d, &o.s, &o.u);
+        let generic = harbor_eom::linearize_static::<3, 3, 1, 16>(
+            &crane::jacobians_static(&o.p, &o.q, &o.q_d, &o.s, &o.u),
+            crane::MODEL,
+            crane::SINGULAR,
+        )
+        .map(Linearization::from);
+        let (Ok(dynamic), Ok(ours), Ok(generic)) = (dynamic, ours, generic) else {
+            failed += 1;
+            continue;
+        };
+        let (d, o, g) = (entries(&dynamic), entries(&ours), entries(&generic));
+        for k in 0..d.len() {
+            unequal += usize::from(o[k] != d[k]);
+            signed_zeros += usize::from(o[k] == d[k] && o[k].to_bits() != d[k].to_bits());
+            bits += usize::from(g[k].to_bits() != d[k].to_bits());
+        }
+    }
+    let ok = unequal == 0 && bits == 0 && failed == 0;
+    println!(
+        "  {:<60} {:>5} samples: {unequal} entries differ, {signed_zeros} zeros differ in sign; \
+         linearize_static of jacobians_static: {bits} entries differ in their bits  {}",
+        "ours linearization (static path) vs the Model trait's",
+        samples.len(),
+        if ok { "ok" } else { "DISAGREE" }
+    );
+    if failed > 0 {
+        println!("  ours: a linearization failed on {failed} samples");
+    }
+    ok
+}
+
+#[cfg(not(harbor_crane))]
+fn check_static_paths(_samples: &[Sample]) -> bool {
+    true
 }
 
 #[cfg(harbor_crane)]
@@ -403,6 +467,41 @@ fn add_ours<'a>(contenders: &mut Vec<Contender<'a>>, samples: &[Sample]) {
             black_box(crane::jacobians(&x.p, &x.q, &x.q_d, &x.s, &x.u));
         }
         0.0
+    }));
+    let zs = samples.iter().map(OurSample::from).collect::<Vec<_>>();
+    let ws = zs.clone();
+    contenders.push(Contender::new(OURS_LIN_STATIC, zs.len(), move || {
+        let mut acc = 0.0;
+        for x in &zs {
+            let x = black_box(x);
+            if let Ok(l) = crane::linearization_static(&x.p, &x.q, &x.q_d, &x.s, &x.u) {
+                acc += black_box(l).q_dd_q[(0, 1)];
+            }
+        }
+        acc
+    }));
+    // The two halves of linearization_static apart, to see where its time goes.
+    let js: Vec<_> = ws
+        .iter()
+        .map(|x| crane::jacobians_static(&x.p, &x.q, &x.q_d, &x.s, &x.u))
+        .collect();
+    contenders.push(Contender::new(OURS_JAC_STATIC, ws.len(), move || {
+        for x in &ws {
+            let x = black_box(x);
+            black_box(crane::jacobians_static(&x.p, &x.q, &x.q_d, &x.s, &x.u));
+        }
+        0.0
+    }));
+    contenders.push(Contender::new(OURS_SOLVE_STATIC, js.len(), move || {
+        let mut acc = 0.0;
+        for j in &js {
+            let j = black_box(j);
+            let l = harbor_eom::linearize_static::<3, 3, 1, 16>(j, crane::MODEL, crane::SINGULAR);
+            if let Ok(l) = l {
+                acc += black_box(l).q_dd_q[(0, 1)];
+            }
+        }
+        acc
     }));
 }
 

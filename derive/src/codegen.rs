@@ -156,6 +156,47 @@ impl Ctx<'_> {
         }
     }
 
+    /// `check_finite` of every input of a function with the argument names `args`, in a
+    /// fixed order: parameters, q and q' by coordinate, prescribed motions, inputs.
+    fn input_checks(&self, args: &BTreeMap<Arg, String>) -> TokenStream {
+        let sys = self.sys;
+        let arg = |a: Arg| format_ident!("{}", args[&a]);
+        let ident_of = |e: Expr| format_ident!("{}", e.as_symbol().expect("symbol").ident());
+        let (p, q, q_d) = (arg(Arg::P), arg(Arg::Q), arg(Arg::QD));
+        let mut checks: Vec<TokenStream> = Vec::new();
+        let mut check_names: Vec<String> = Vec::new();
+        for par in &sys.parameters {
+            let id = ident_of(par.symbol);
+            check_names.push(id.to_string());
+            checks.push(quote! { #p.#id });
+        }
+        for (i, c) in sys.coordinates.iter().enumerate() {
+            let i = proc_macro2::Literal::usize_unsuffixed(i);
+            check_names.extend([c.symbol.name(), format!("{}_d", c.symbol.name())]);
+            checks.push(quote! { #q[#i] });
+            checks.push(quote! { #q_d[#i] });
+        }
+        if self.has(Arg::S) {
+            let s = arg(Arg::S);
+            for pr in &sys.prescribed {
+                for e in [pr.symbol.q, pr.symbol.qd, pr.symbol.qdd] {
+                    let id = ident_of(e);
+                    check_names.push(id.to_string());
+                    checks.push(quote! { #s.#id });
+                }
+            }
+        }
+        if self.has(Arg::U) {
+            let u = arg(Arg::U);
+            for inp in &sys.inputs {
+                let id = ident_of(inp.symbol);
+                check_names.push(id.to_string());
+                checks.push(quote! { #u.#id });
+            }
+        }
+        quote! { crate::common::check_finite(&[#(#check_names),*], [#(#checks),*])?; }
+    }
+
     fn error(&self, symbol: Option<String>, message: String) -> ModelError {
         ModelError {
             model: self.sys.name.clone(),
@@ -209,7 +250,17 @@ enum Ret {
     Vector,
     Matrix,
     MatrixAndVector,
-    Jacobians { ns: usize, nu: usize },
+    /// `crate::StaticJacobians<n, ns, nu>`.
+    StaticJacobians {
+        ns: usize,
+        nu: usize,
+    },
+    /// `Result<crate::StaticLinearization<n, ns, nu>, EomError>` from the outputs of
+    /// `jacobians_static`: q'' of M and c - f, then the derivatives.
+    StaticLinearization {
+        ns: usize,
+        nu: usize,
+    },
 }
 
 /// One function to emit.
@@ -220,6 +271,9 @@ struct FnSpec<'a> {
     /// reads.
     args: &'a [Arg],
     only_used: bool,
+    /// Whether the function first checks that every input is finite (it then reads, and
+    /// names, all its arguments).
+    checked: bool,
     outputs: Vec<Output>,
     ret: Ret,
 }
@@ -275,8 +329,16 @@ fn function(ctx: &Ctx<'_>, spec: FnSpec<'_>) -> Result<Function, ModelError> {
         let id = format_ident!("{}", e.as_symbol().expect("symbol").ident());
         unpack.push(quote! { let #id = #src; });
     }
+    // The arguments as the body reads them (`sig`, `call`) and as the public function reads
+    // them (`pub_sig`, `pub_call`): the same, unless it first checks the inputs.
+    let checked = |a: Arg| match a {
+        Arg::P => spec.checked && !ctx.sys.parameters.is_empty(),
+        _ => spec.checked,
+    };
     let mut sig = Vec::new();
     let mut call = Vec::new();
+    let mut pub_sig = Vec::new();
+    let mut pub_call = Vec::new();
     let mut taken = Vec::new();
     for &a in spec.args {
         let Some(name) = all_args.get(&a) else {
@@ -286,24 +348,36 @@ fn function(ctx: &Ctx<'_>, spec: FnSpec<'_>) -> Result<Function, ModelError> {
         if spec.only_used && !is_used {
             continue;
         }
-        let id = if is_used {
-            format_ident!("{}", name)
-        } else {
-            format_ident!("_{}", name)
+        let ident = |used: bool| {
+            if used {
+                format_ident!("{}", name)
+            } else {
+                format_ident!("_{}", name)
+            }
         };
+        let (id, pub_id) = (ident(is_used), ident(is_used || checked(a)));
         let ty = ctx.type_of(a);
         sig.push(quote! { #id: #ty });
         call.push(quote! { #id });
+        pub_sig.push(quote! { #pub_id: #ty });
+        pub_call.push(quote! { #pub_id });
         taken.push(a);
     }
     let lets = &body.lets;
     let fname = format_ident!("{}", spec.name);
-    let (ret_ty, value) = result_tokens(ctx, &body, spec.ret);
+    let zero: Vec<bool> = spec.outputs.iter().map(|o| o.expr.is_zero()).collect();
+    let (ret_ty, value) = result_tokens(ctx, &body, &zero, spec.ret, &mut names);
+    let checks = if spec.checked {
+        ctx.input_checks(&all_args)
+    } else {
+        quote! {}
+    };
     let doc_lines = doc_attrs(&spec.doc);
     let tokens = if body.ops.trig == 0 {
         quote! {
             #(#doc_lines)*
-            pub fn #fname(#(#sig),*) -> #ret_ty {
+            pub fn #fname(#(#pub_sig),*) -> #ret_ty {
+                #checks
                 #(#unpack)*
                 #(#lets)*
                 #value
@@ -322,12 +396,13 @@ fn function(ctx: &Ctx<'_>, spec: FnSpec<'_>) -> Result<Function, ModelError> {
         );
         quote! {
             #(#doc_lines)*
-            pub fn #fname(#(#sig),*) -> #ret_ty {
+            pub fn #fname(#(#pub_sig),*) -> #ret_ty {
+                #checks
                 #[cfg(target_arch = "x86_64")]
                 if let Some(#lanes_id) = crate::trig::Avx2::detect() {
-                    return unsafe { #fname_avx2(#lanes_id, #(#call),*) };
+                    return unsafe { #fname_avx2(#lanes_id, #(#pub_call),*) };
                 }
-                #fname_in(crate::trig::Baseline, #(#call),*)
+                #fname_in(crate::trig::Baseline, #(#pub_call),*)
             }
 
             #[doc = #avx2_doc]
@@ -357,7 +432,14 @@ fn function(ctx: &Ctx<'_>, spec: FnSpec<'_>) -> Result<Function, ModelError> {
     })
 }
 
-fn result_tokens(ctx: &Ctx<'_>, body: &Body, ret: Ret) -> (TokenStream, TokenStream) {
+/// The return type and value of a function; `zero[k]` tells whether output k is zero.
+fn result_tokens(
+    ctx: &Ctx<'_>,
+    body: &Body,
+    zero: &[bool],
+    ret: Ret,
+    names: &mut Names,
+) -> (TokenStream, TokenStream) {
     let n = ctx.n;
     let (vt, mt) = types(n);
     let results = &body.results;
@@ -380,19 +462,22 @@ fn result_tokens(ctx: &Ctx<'_>, body: &Body, ret: Ret) -> (TokenStream, TokenStr
             );
             (quote! { (#mt, #vt) }, quote! { (#m, #v) })
         }
-        Ret::Jacobians { ns, nu } => {
-            let mut rest = &results[..];
+        Ret::StaticJacobians { ns, nu } => {
+            // The outputs in order, block by block, each block row-major; a block of
+            // zeros is `zeros()`. The sizes follow from the fields' types.
+            let mut at = 0;
             let mut take = |rows: usize, cols: usize| -> TokenStream {
-                let (block, tail) = rest.split_at(rows * cols);
-                rest = tail;
-                let (r, c) = (
-                    proc_macro2::Literal::usize_unsuffixed(rows),
-                    proc_macro2::Literal::usize_unsuffixed(cols),
+                let (block, all_zero) = (
+                    &results[at..at + rows * cols],
+                    zero[at..at + rows * cols].iter().all(|&z| z),
                 );
-                if cols == 0 {
-                    quote! { nalgebra::DMatrix::zeros(#r, 0) }
+                at += rows * cols;
+                if all_zero {
+                    quote! { nalgebra::SMatrix::zeros() }
+                } else if cols == 1 {
+                    quote! { nalgebra::SVector::from_column_slice(&[#(#block),*]) }
                 } else {
-                    quote! { nalgebra::DMatrix::from_row_slice(#r, #c, &[#(#block),*]) }
+                    quote! { nalgebra::SMatrix::from_row_slice(&[#(#block),*]) }
                 }
             };
             let m = take(n, n);
@@ -404,22 +489,148 @@ fn result_tokens(ctx: &Ctx<'_>, body: &Body, ret: Ret) -> (TokenStream, TokenStr
             let m_q: Vec<TokenStream> = (0..n).map(|_| take(n, n)).collect();
             let m_s: Vec<TokenStream> = (0..ns).map(|_| take(n, n)).collect();
             let [s0, s1, s2] = s;
+            let (nl, nsl, nul) = (
+                proc_macro2::Literal::usize_unsuffixed(n),
+                proc_macro2::Literal::usize_unsuffixed(ns),
+                proc_macro2::Literal::usize_unsuffixed(nu),
+            );
             (
-                quote! { crate::Jacobians },
+                quote! { crate::StaticJacobians<#nl, #nsl, #nul> },
                 quote! {
-                    crate::Jacobians {
+                    crate::StaticJacobians {
                         m: #m,
-                        c_minus_f: #r.column(0).into_owned(),
+                        c_minus_f: #r,
                         q: #q,
                         q_d: #q_d,
                         s: [#s0, #s1, #s2],
                         u: #u,
-                        m_q: vec![#(#m_q),*],
-                        m_s: vec![#(#m_s),*],
+                        m_q: [#(#m_q),*],
+                        m_s: [#(#m_s),*],
                     }
                 },
             )
         }
+        Ret::StaticLinearization { ns, nu } => {
+            linearization_tokens(n, ns, nu, results, zero, names)
+        }
+    }
+}
+
+/// Where each block of the outputs of `jacobians_static` starts (see [`jacobian_outputs`]):
+/// M, c - f, d(c - f)/dq, /dq', /ds, /ds', /ds'', /du (each row-major), then dM/dq_k and
+/// dM/ds_k.
+#[derive(Clone, Copy)]
+struct JacobianLayout {
+    n: usize,
+    ns: usize,
+    nu: usize,
+}
+
+impl JacobianLayout {
+    fn m(&self, i: usize, j: usize) -> usize {
+        i * self.n + j
+    }
+    fn r(&self, i: usize) -> usize {
+        self.n * self.n + i
+    }
+    /// d(c_i - f_i)/dz for the k-th variable of group `g` (0: q, 1: q', 2: s, 3: s', 4: s'',
+    /// 5: u).
+    fn partial(&self, g: usize, i: usize, k: usize) -> usize {
+        let (n, ns) = (self.n, self.ns);
+        let start = n * n + n;
+        match g {
+            0 | 1 => start + g * n * n + i * n + k,
+            2..=4 => start + 2 * n * n + (g - 2) * n * ns + i * ns + k,
+            _ => start + 2 * n * n + 3 * n * ns + i * self.nu + k,
+        }
+    }
+    /// dM_ij/dq_k (`prescribed` false) or dM_ij/ds_k.
+    fn mass(&self, prescribed: bool, k: usize, i: usize, j: usize) -> usize {
+        let (n, ns, nu) = (self.n, self.ns, self.nu);
+        let start = n * n + n + 2 * n * n + 3 * n * ns + n * nu;
+        let k = if prescribed { n + k } else { k };
+        start + k * n * n + i * n + j
+    }
+}
+
+/// The tail of `linearization_static`: q'' and the factorization of M from M and c - f,
+/// then the right-hand sides dr/dz = d(c - f)/dz + (dM/dz) q'' as columns (z = q, q', u,
+/// s, s', s''), each mass term written out only where dM/dz is not zero, and their solution.
+fn linearization_tokens(
+    n: usize,
+    ns: usize,
+    nu: usize,
+    results: &[TokenStream],
+    zero: &[bool],
+    names: &mut Names,
+) -> (TokenStream, TokenStream) {
+    let at = JacobianLayout { n, ns, nu };
+    let factor = format_ident!("{}", names.fresh("factor"));
+    let q_dd = format_ident!("{}", names.fresh("q_dd"));
+    let dr = format_ident!("{}", names.fresh("dr"));
+    let m: Vec<&TokenStream> = (0..n)
+        .flat_map(|i| (0..n).map(move |j| at.m(i, j)))
+        .map(|k| &results[k])
+        .collect();
+    let r: Vec<&TokenStream> = (0..n).map(|i| &results[at.r(i)]).collect();
+    // One entry of dr/dz: the partial, plus (dM/dz)_ib q''_b for the b where dM/dz is not
+    // zero, summed in the order of `linearize`.
+    let entry = |g: usize, i: usize, k: usize| -> TokenStream {
+        let base = at.partial(g, i, k);
+        let mass: Vec<TokenStream> = match g {
+            0 | 2 => (0..n)
+                .map(|b| (b, at.mass(g == 2, k, i, b)))
+                .filter(|&(_, idx)| !zero[idx])
+                .map(|(b, idx)| {
+                    let factor = parenthesized(&results[idx]);
+                    let b = proc_macro2::Literal::usize_unsuffixed(b);
+                    quote! { #factor * #q_dd[#b] }
+                })
+                .collect(),
+            _ => Vec::new(),
+        };
+        match (zero[base], mass.split_first()) {
+            (_, None) => results[base].clone(),
+            (true, Some((first, rest))) => quote! { #first #(+ #rest)* },
+            (false, Some(_)) => {
+                let b = &results[base];
+                quote! { #b #(+ #mass)* }
+            }
+        }
+    };
+    // The columns in the order of the right-hand sides: (group, number of variables).
+    let columns: Vec<TokenStream> = [(0, n), (1, n), (5, nu), (2, ns), (3, ns), (4, ns)]
+        .into_iter()
+        .flat_map(|(g, count)| (0..count).flat_map(move |k| (0..n).map(move |i| (g, i, k))))
+        .map(|(g, i, k)| entry(g, i, k))
+        .collect();
+    let lit = |v: usize| proc_macro2::Literal::usize_unsuffixed(v);
+    let (nl, nsl, nul, nwl) = (lit(n), lit(ns), lit(nu), lit(2 * n + nu + 3 * ns));
+    (
+        quote! { Result<crate::StaticLinearization<#nl, #nsl, #nul>, EomError> },
+        quote! {
+            let (#factor, #q_dd) = crate::common::accelerations_static(
+                nalgebra::SMatrix::from_row_slice(&[#(#m),*]),
+                nalgebra::SVector::from_column_slice(&[#(#r),*]),
+                MODEL,
+                SINGULAR,
+            )?;
+            let #dr: nalgebra::SMatrix<f64, #nl, #nwl> = nalgebra::SMatrix::from_column_slice(&[
+                #(#columns),*
+            ]);
+            crate::common::linearize_columns(&#factor, #q_dd, #dr, MODEL)
+        },
+    )
+}
+
+/// An emitted expression as the left factor of a product: in parentheses where its
+/// top-level operation is a sum or difference, so that `(a - b) * x` keeps its order.
+fn parenthesized(e: &TokenStream) -> TokenStream {
+    match syn::parse2::<syn::Expr>(e.clone()) {
+        Ok(syn::Expr::Binary(b)) if matches!(b.op, syn::BinOp::Add(_) | syn::BinOp::Sub(_)) => {
+            quote! { (#e) }
+        }
+        _ => e.clone(),
     }
 }
 
@@ -506,6 +717,7 @@ pub fn emit_mass_matrix_and_bias(
             doc: "M and c.".into(),
             args: &[Arg::P, Arg::Q, Arg::QD, Arg::S],
             only_used: false,
+            checked: false,
             outputs: out,
             ret: Ret::MatrixAndVector,
         },
@@ -562,6 +774,7 @@ pub fn emit_system(
             ),
             args: pqs,
             only_used: false,
+            checked: false,
             outputs: m_out.clone(),
             ret: Ret::Matrix,
         },
@@ -620,6 +833,7 @@ pub fn emit_system(
                 doc: formula_doc(&title, &c_names, exprs),
                 args,
                 only_used: false,
+                checked: false,
                 outputs: outputs_of("c", exprs),
                 ret: Ret::Vector,
             },
@@ -637,6 +851,7 @@ pub fn emit_system(
                 .into(),
             args: pqqs,
             only_used: false,
+            checked: false,
             outputs: mc_out,
             ret: Ret::MatrixAndVector,
         },
@@ -661,6 +876,7 @@ pub fn emit_system(
             ),
             args: pqqs,
             only_used: false,
+            checked: false,
             outputs: vec![Output {
                 label: "t".into(),
                 expr: crate::simplify(sys.kinetic_energy),
@@ -680,6 +896,7 @@ pub fn emit_system(
             ),
             args: pqs,
             only_used: false,
+            checked: false,
             outputs: vec![Output {
                 label: "u".into(),
                 expr: crate::simplify(sys.potential_energy),
@@ -702,6 +919,7 @@ pub fn emit_system(
                 ),
                 args: pqqs,
                 only_used: false,
+                checked: false,
                 outputs: vec![Output {
                     label: "d".into(),
                     expr: dissipation,
@@ -726,6 +944,7 @@ pub fn emit_system(
                 ),
                 args: &ALL,
                 only_used: true,
+                checked: false,
                 outputs: outputs_of("f", &eom.forcing),
                 ret: Ret::Vector,
             },
@@ -740,17 +959,52 @@ pub fn emit_system(
     fns.push(function(
         &ctx,
         FnSpec {
-            name: "jacobians",
+            name: "jacobians_static",
             doc: "The partial derivatives of the residual `M q'' + c - f`, derived \
                   symbolically: M, c - f and their derivatives with respect to q, q', the \
-                  prescribed motions with their rates and accelerations, and the inputs \
-                  (see [`crate::Jacobians`]); [`linearization`] makes the state-space \
+                  prescribed motions with their rates and accelerations, and the inputs, in \
+                  the model's dimensions and without the heap (see \
+                  [`crate::StaticJacobians`]); [`jacobians`] gives the same values as \
+                  [`crate::Jacobians`], and [`linearization_static`] makes the state-space \
                   matrices of them."
                 .into(),
             args: &ALL,
             only_used: false,
+            checked: false,
             outputs: jacobian_outputs(eom, &jac),
-            ret: Ret::Jacobians {
+            ret: Ret::StaticJacobians {
+                ns: sys.prescribed.len(),
+                nu: sys.inputs.len(),
+            },
+        },
+    )?);
+    let singular = if sys.notes.singular.is_empty() {
+        "a non-positive mass or inertia"
+    } else {
+        &sys.notes.singular
+    };
+    fns.push(function(
+        &ctx,
+        FnSpec {
+            name: "linearization_static",
+            doc: format!(
+                "The linearization about the state (q, q') with the prescribed motions and \
+                 inputs as given, in the model's dimensions and without the heap: q'' and its \
+                 derivatives, the lower rows of A, B and E (see \
+                 [`crate::StaticLinearization`]). The derivatives are those of \
+                 [`jacobians_static`], computed here in the same function: q'' solves \
+                 M q'' = f - c, then d q''/dz = -M^-1 (d(c - f)/dz + (dM/dz) q'') for every \
+                 variable z, the mass terms written out where dM/dz is not zero.\n\n\
+                 Errors: [`EomError::NonFinite`] naming the first input that is NaN or \
+                 infinite, [`EomError::Overflow`] when M, a right-hand side or a solution is \
+                 not finite for finite inputs, [`EomError::SingularMassMatrix`] when M is not \
+                 positive definite ({singular})."
+            ),
+            args: &ALL,
+            only_used: false,
+            checked: true,
+            outputs: jacobian_outputs(eom, &jac),
+            ret: Ret::StaticLinearization {
                 ns: sys.prescribed.len(),
                 nu: sys.inputs.len(),
             },
@@ -934,45 +1188,16 @@ fn module_tokens(
     let has_s = !sys.prescribed.is_empty();
     let has_u = !sys.inputs.is_empty();
 
-    // Finite-input checks, in a fixed order: parameters, q, q', prescribed motions, inputs.
     let mut names = ctx.names();
     let args = ctx.arg_names(&mut names);
     let arg = |a: Arg| format_ident!("{}", args[&a]);
-    let (p, q, q_d) = (arg(Arg::P), arg(Arg::Q), arg(Arg::QD));
-    let mut checks: Vec<TokenStream> = Vec::new();
-    let mut check_names: Vec<String> = Vec::new();
+    let input_checks = ctx.input_checks(&args);
     let mut param_checks: Vec<TokenStream> = Vec::new();
     let mut param_check_names: Vec<String> = Vec::new();
     for par in &sys.parameters {
         let id = ident_of(par.symbol);
-        check_names.push(id.to_string());
-        checks.push(quote! { #p.#id });
         param_check_names.push(id.to_string());
         param_checks.push(quote! { self.#id });
-    }
-    for (i, c) in sys.coordinates.iter().enumerate() {
-        let i = nlit(i);
-        check_names.extend([c.symbol.name(), format!("{}_d", c.symbol.name())]);
-        checks.push(quote! { #q[#i] });
-        checks.push(quote! { #q_d[#i] });
-    }
-    if has_s {
-        let s = arg(Arg::S);
-        for pr in &sys.prescribed {
-            for e in [pr.symbol.q, pr.symbol.qd, pr.symbol.qdd] {
-                let id = ident_of(e);
-                check_names.push(id.to_string());
-                checks.push(quote! { #s.#id });
-            }
-        }
-    }
-    if has_u {
-        let u = arg(Arg::U);
-        for inp in &sys.inputs {
-            let id = ident_of(inp.symbol);
-            check_names.push(id.to_string());
-            checks.push(quote! { #u.#id });
-        }
     }
     let sig_of = |list: &[Arg]| -> Vec<TokenStream> {
         list.iter()
@@ -1020,10 +1245,13 @@ fn module_tokens(
          [`EomError::Overflow`] when M, c or f is not finite for finite inputs, \
          [`EomError::SingularMassMatrix`] when M is not positive definite ({singular})."
     );
+    let jac_doc = " The partial derivatives of the residual `M q'' + c - f` as \
+                   [`crate::Jacobians`], for the [`crate::Model`] interface: the values of \
+                   [`jacobians_static`].";
     let lin_doc = " The linearization about the state (q, q') with the prescribed motions and \
                    inputs as given: x = (q, q'), x' = A x + B u + E0 s + E1 s' + E2 s'' to first \
-                   order in the deviations (see [`crate::Linearization`]); the derivatives are \
-                   those of [`jacobians`], the accelerations solve M q'' = f - c.";
+                   order in the deviations (see [`crate::Linearization`]), assembled from \
+                   [`linearization_static`].";
 
     let inputs_item = if has_u {
         quote! {
@@ -1257,17 +1485,20 @@ fn module_tokens(
 
         #[doc = #accel_doc]
         pub fn accelerations(#(#accel_sig),*) -> Result<#vt, EomError> {
-            crate::common::check_finite(&[#(#check_names),*], [#(#checks),*])?;
+            #input_checks
             let (m, c) = mass_matrix_and_bias(#(#mc_call),*);
             let rhs = #rhs;
             crate::common::solve_mass_matrix(m, rhs, MODEL, SINGULAR)
         }
 
+        #[doc = #jac_doc]
+        pub fn jacobians(#(#accel_sig),*) -> crate::Jacobians {
+            jacobians_static(#(#all_call),*).into()
+        }
+
         #[doc = #lin_doc]
         pub fn linearization(#(#accel_sig),*) -> Result<crate::Linearization, EomError> {
-            crate::common::check_finite(&[#(#check_names),*], [#(#checks),*])?;
-            let j = jacobians(#(#all_call),*);
-            crate::linearize(&j, &[false; #nq], MODEL, SINGULAR)
+            linearization_static(#(#all_call),*).map(crate::Linearization::from)
         }
 
         #[allow(unused_variables)] // the checks bind the typed state for every method
@@ -1489,6 +1720,7 @@ pub fn emit_root(doc: &str, modules: &[&System], header: &str) -> Result<String,
         mod trig;
 
         pub use common::{EomError, Jacobians, Linearization, Model, Quantity, linearize, solve_mass_matrix_dyn};
+        pub use common::{StaticJacobians, StaticLinearization, linearize_static};
 
         /// The models of this crate, by name.
         pub const MODELS: [&str; #count] = [#(#names),*];

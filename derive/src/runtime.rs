@@ -20,7 +20,10 @@ macro_rules! runtime {
 }
 
 runtime! {
-    use nalgebra::{allocator::Allocator, DMatrix, DVector, DefaultAllocator, DimName, OMatrix, OVector};
+    use nalgebra::{
+        allocator::Allocator, DMatrix, DVector, DefaultAllocator, DimName, OMatrix, OVector, SMatrix,
+        SVector,
+    };
 
     /// A named quantity of a model: a parameter, coordinate, prescribed motion or input.
     #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -365,6 +368,312 @@ runtime! {
         Ok(Linearization { coordinates: free, a, b, e, q_dd })
     }
 
+    /// The partial derivatives of the residual `r = M q'' + c - f` at one state, as
+    /// [`Jacobians`] but in the model's dimensions (N coordinates, NS prescribed motions, NU
+    /// inputs), without the heap: what the generated `jacobians_static` functions compute
+    /// and [`linearize_static`] takes.
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct StaticJacobians<const N: usize, const NS: usize, const NU: usize> {
+        /// M.
+        pub m: SMatrix<f64, N, N>,
+        /// c - f.
+        pub c_minus_f: SVector<f64, N>,
+        /// d(c - f)/dq.
+        pub q: SMatrix<f64, N, N>,
+        /// d(c - f)/dq'.
+        pub q_d: SMatrix<f64, N, N>,
+        /// d(c - f)/ds, /ds', /ds''.
+        pub s: [SMatrix<f64, N, NS>; 3],
+        /// d(c - f)/du: minus the input matrix.
+        pub u: SMatrix<f64, N, NU>,
+        /// dM/dq_k for each coordinate k.
+        pub m_q: [SMatrix<f64, N, N>; N],
+        /// dM/ds_k for each prescribed motion k.
+        pub m_s: [SMatrix<f64, N, N>; NS],
+    }
+
+    impl<const N: usize, const NS: usize, const NU: usize> From<StaticJacobians<N, NS, NU>>
+        for Jacobians
+    {
+        fn from(j: StaticJacobians<N, NS, NU>) -> Self {
+            let dynamic = |m: &[f64], cols: usize| DMatrix::from_column_slice(N, cols, m);
+            Jacobians {
+                m: dynamic(j.m.as_slice(), N),
+                c_minus_f: DVector::from_column_slice(j.c_minus_f.as_slice()),
+                q: dynamic(j.q.as_slice(), N),
+                q_d: dynamic(j.q_d.as_slice(), N),
+                s: j.s.map(|s| dynamic(s.as_slice(), NS)),
+                u: dynamic(j.u.as_slice(), NU),
+                m_q: j.m_q.iter().map(|m| dynamic(m.as_slice(), N)).collect(),
+                m_s: j.m_s.iter().map(|m| dynamic(m.as_slice(), N)).collect(),
+            }
+        }
+    }
+
+    /// The linearization of `M q'' + c = f` about a state with every coordinate moving, in
+    /// the model's dimensions and without the heap: the accelerations and their
+    /// derivatives, which are the lower rows of [`Linearization`]'s A, B and E (the upper
+    /// rows, d q'/d(q, q', u, s), are (0, I) and zeros). [`Linearization::from`] assembles
+    /// them.
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct StaticLinearization<const N: usize, const NS: usize, const NU: usize> {
+        /// The accelerations q''.
+        pub q_dd: SVector<f64, N>,
+        /// d q''/dq: the lower left of A.
+        pub q_dd_q: SMatrix<f64, N, N>,
+        /// d q''/dq': the lower right of A.
+        pub q_dd_q_d: SMatrix<f64, N, N>,
+        /// d q''/du: the lower rows of B.
+        pub q_dd_u: SMatrix<f64, N, NU>,
+        /// d q''/ds, /ds', /ds'': the lower rows of E.
+        pub q_dd_s: [SMatrix<f64, N, NS>; 3],
+    }
+
+    impl<const N: usize, const NS: usize, const NU: usize> From<StaticLinearization<N, NS, NU>>
+        for Linearization
+    {
+        fn from(l: StaticLinearization<N, NS, NU>) -> Self {
+            let mut a = DMatrix::zeros(2 * N, 2 * N);
+            for i in 0..N {
+                a[(i, N + i)] = 1.0;
+            }
+            a.view_mut((N, 0), (N, N)).copy_from(&l.q_dd_q);
+            a.view_mut((N, N), (N, N)).copy_from(&l.q_dd_q_d);
+            let lower = |d: &[f64], cols: usize| {
+                let mut out = DMatrix::zeros(2 * N, cols);
+                out.view_mut((N, 0), (N, cols)).copy_from_slice(d);
+                out
+            };
+            Linearization {
+                coordinates: (0..N).collect(),
+                a,
+                b: lower(l.q_dd_u.as_slice(), NU),
+                e: l.q_dd_s.map(|e| lower(e.as_slice(), NS)),
+                q_dd: DVector::from_column_slice(l.q_dd.as_slice()),
+            }
+        }
+    }
+
+    /// M = L D L^T of a statically sized M, with the checks of [`solve_mass_matrix_dyn`],
+    /// for solving many right-hand sides with one factorization (see
+    /// [`accelerations_static`]).
+    #[derive(Clone, Copy, Debug)]
+    pub struct StaticFactor<const N: usize> {
+        /// L below the diagonal (unit diagonal implied), D on it.
+        l: SMatrix<f64, N, N>,
+        inv_d: SVector<f64, N>,
+    }
+
+    impl<const N: usize> StaticFactor<N> {
+        /// The factorization of a finite M, or the error of [`solve_mass_matrix_dyn`]; the
+        /// same operations in the same order, so the same bits.
+        #[inline(always)]
+        fn new(
+            m: &SMatrix<f64, N, N>,
+            model: &'static str,
+            condition: &'static str,
+        ) -> Result<Self, EomError> {
+            let singular = EomError::SingularMassMatrix { model, condition };
+            let mut l = *m;
+            let mut inv_d = SVector::<f64, N>::zeros();
+            for j in 0..N {
+                let mut d = m[(j, j)];
+                for k in 0..j {
+                    d -= l[(j, k)] * l[(j, k)] * l[(k, k)];
+                }
+                if d.is_nan() || d <= 0.0 {
+                    return Err(singular);
+                }
+                l[(j, j)] = d;
+                inv_d[j] = 1.0 / d;
+                for i in j + 1..N {
+                    let mut v = m[(i, j)];
+                    for k in 0..j {
+                        v -= l[(i, k)] * l[(j, k)] * l[(k, k)];
+                    }
+                    l[(i, j)] = v * inv_d[j];
+                }
+            }
+            let largest = (0..N).map(|i| l[(i, i)]).fold(0.0, f64::max);
+            if (0..N).any(|i| l[(i, i)] <= 1e-12 * largest) {
+                return Err(singular);
+            }
+            Ok(StaticFactor { l, inv_d })
+        }
+
+        /// Solves `M X = B` in place for the C right-hand sides in the columns of `x`, with
+        /// the operations of [`solve_mass_matrix_dyn`] in its order (the columns are
+        /// independent: compiled with the lanes, they become vector operations).
+        #[inline(always)]
+        fn solve_columns<const C: usize>(&self, x: &mut SMatrix<f64, N, C>) {
+            let l = &self.l;
+            for c in 0..C {
+                for i in 0..N {
+                    for k in 0..i {
+                        x[(i, c)] -= l[(i, k)] * x[(k, c)];
+                    }
+                }
+                for i in 0..N {
+                    x[(i, c)] *= self.inv_d[i];
+                }
+                for i in (0..N).rev() {
+                    for k in i + 1..N {
+                        x[(i, c)] -= l[(k, i)] * x[(k, c)];
+                    }
+                }
+            }
+        }
+    }
+
+    /// dr/dz = d(c - f)/dz + (dM/dz) q'' over the columns z of `base`; `dm[c]` is dM/dz_c
+    /// where M depends on z_c (none: `dm` empty).
+    #[inline(always)]
+    fn with_mass_terms<const N: usize, const C: usize>(
+        base: &SMatrix<f64, N, C>,
+        dm: &[SMatrix<f64, N, N>],
+        q_dd: &SVector<f64, N>,
+    ) -> SMatrix<f64, N, C> {
+        let mut r = *base;
+        for (c, d) in dm.iter().enumerate().take(C) {
+            for a in 0..N {
+                let mut v = r[(a, c)];
+                for b in 0..N {
+                    v += d[(a, b)] * q_dd[b];
+                }
+                r[(a, c)] = v;
+            }
+        }
+        r
+    }
+
+    /// Whether every entry is finite, in one pass without branches.
+    #[inline(always)]
+    fn all_finite(values: &[f64]) -> bool {
+        values.iter().fold(true, |all, v| all & v.is_finite())
+    }
+
+    /// q'' solving `M q'' = f - c` for a statically sized M, and the factorization of M for
+    /// the right-hand sides of the derivatives ([`linearize_columns`]): the checks,
+    /// operations and errors of the first solve of [`linearize`].
+    #[inline(always)]
+    pub fn accelerations_static<const N: usize>(
+        m: SMatrix<f64, N, N>,
+        c_minus_f: SVector<f64, N>,
+        model: &'static str,
+        condition: &'static str,
+    ) -> Result<(StaticFactor<N>, SVector<f64, N>), EomError> {
+        check_result(m.as_slice(), model, "the mass matrix M")?;
+        let rhs = -c_minus_f;
+        check_result(rhs.as_slice(), model, "the right-hand side")?;
+        let factor = StaticFactor::new(&m, model, condition)?;
+        let mut q_dd = rhs;
+        factor.solve_columns(&mut q_dd);
+        check_result(q_dd.as_slice(), model, "the solution of M X = B")?;
+        Ok((factor, q_dd))
+    }
+
+    /// The right-hand sides dr/dz of the derivatives d q''/dz = -M^-1 dr/dz, as the columns
+    /// of one N x W matrix: z = q, q', u, s, s', s'' in turn, the order in which
+    /// [`linearize`] solves them, with dr/dz = d(c - f)/dz + (dM/dz) q''.
+    #[inline(always)]
+    fn right_hand_sides<const N: usize, const NS: usize, const NU: usize, const W: usize>(
+        j: &StaticJacobians<N, NS, NU>,
+        q_dd: &SVector<f64, N>,
+    ) -> SMatrix<f64, N, W> {
+        let dr_q = with_mass_terms(&j.q, &j.m_q, q_dd);
+        let dr_s = with_mass_terms(&j.s[0], &j.m_s, q_dd);
+        let blocks: [&[f64]; 6] = [
+            dr_q.as_slice(),
+            j.q_d.as_slice(),
+            j.u.as_slice(),
+            dr_s.as_slice(),
+            j.s[1].as_slice(),
+            j.s[2].as_slice(),
+        ];
+        SMatrix::from_iterator(blocks.into_iter().flatten().copied())
+    }
+
+    /// The error [`linearize`] returns where the solution of the right-hand sides `dr`
+    /// (columns, as [`linearize_columns`] takes them) is not all finite: its checks in its
+    /// order, each block's right-hand side and then its solution.
+    #[cold]
+    fn first_overflow<const N: usize, const W: usize>(
+        factor: &StaticFactor<N>,
+        dr: &SMatrix<f64, N, W>,
+        blocks: [usize; 6],
+        model: &'static str,
+    ) -> EomError {
+        let mut x = *dr;
+        factor.solve_columns(&mut x);
+        let mut col = 0;
+        for cols in blocks {
+            if !dr.columns(col, cols).iter().all(|v| v.is_finite()) {
+                return EomError::Overflow { model, quantity: "the right-hand side" };
+            }
+            if !x.columns(col, cols).iter().all(|v| v.is_finite()) {
+                break;
+            }
+            col += cols;
+        }
+        EomError::Overflow { model, quantity: "the solution of M X = B" }
+    }
+
+    /// Columns `col..col + C` of `x`, negated: one block of d q''/dz.
+    #[inline(always)]
+    fn negated_columns<const N: usize, const C: usize, const W: usize>(
+        x: &SMatrix<f64, N, W>,
+        col: usize,
+    ) -> SMatrix<f64, N, C> {
+        -x.fixed_columns::<C>(col)
+    }
+
+    /// The derivatives d q''/dz = -M^-1 dr/dz, given the factorization of M and q'' of
+    /// [`accelerations_static`] and the W = 2N + NU + 3NS right-hand sides dr/dz as the
+    /// columns of `dr` (z = q, q', u, s, s', s'' in turn): per right-hand side the
+    /// operations of [`linearize`] in its order, checked after in one pass; the errors are
+    /// those of [`linearize`].
+    #[inline(always)]
+    pub fn linearize_columns<const N: usize, const NS: usize, const NU: usize, const W: usize>(
+        factor: &StaticFactor<N>,
+        q_dd: SVector<f64, N>,
+        dr: SMatrix<f64, N, W>,
+        model: &'static str,
+    ) -> Result<StaticLinearization<N, NS, NU>, EomError> {
+        const { assert!(W == 2 * N + NU + 3 * NS, "W counts the right-hand sides") };
+        let mut x = dr;
+        factor.solve_columns(&mut x);
+        // A non-finite right-hand side gives a non-finite solution.
+        if !all_finite(x.as_slice()) {
+            return Err(first_overflow(factor, &dr, [N, N, NU, NS, NS, NS], model));
+        }
+        let s = 2 * N + NU;
+        Ok(StaticLinearization {
+            q_dd,
+            q_dd_q: negated_columns(&x, 0),
+            q_dd_q_d: negated_columns(&x, N),
+            q_dd_u: negated_columns(&x, 2 * N),
+            q_dd_s: [
+                negated_columns(&x, s),
+                negated_columns(&x, s + NS),
+                negated_columns(&x, s + 2 * NS),
+            ],
+        })
+    }
+
+    /// [`linearize`] with nothing held, in the model's dimensions and without the heap: the
+    /// same operations in the same order, so the same bits and the same errors. M is
+    /// factored once for the W = 2N + NU + 3NS right-hand sides of the derivatives, which are
+    /// solved side by side.
+    #[inline(always)]
+    pub fn linearize_static<const N: usize, const NS: usize, const NU: usize, const W: usize>(
+        j: &StaticJacobians<N, NS, NU>,
+        model: &'static str,
+        condition: &'static str,
+    ) -> Result<StaticLinearization<N, NS, NU>, EomError> {
+        let (factor, q_dd) = accelerations_static(j.m, j.c_minus_f, model, condition)?;
+        linearize_columns(&factor, q_dd, right_hand_sides::<N, NS, NU, W>(j, &q_dd), model)
+    }
+
     /// The one interface of every generated model: what it is made of and what it computes,
     /// over slices, so that a simulator, a linear analysis or a controller works for any
     /// model. Slices are checked for length ([`EomError::Dimension`]) and inputs for being
@@ -557,6 +866,164 @@ mod tests {
             ),
             "{e:?}"
         );
+    }
+
+    /// SplitMix64 in [-1, 1): reproducible test values.
+    struct Rng(u64);
+
+    impl Rng {
+        fn next(&mut self) -> f64 {
+            self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            z ^= z >> 31;
+            2.0 * (z >> 11) as f64 / (1u64 << 53) as f64 - 1.0
+        }
+
+        fn matrix<const R: usize, const C: usize>(&mut self) -> SMatrix<f64, R, C> {
+            SMatrix::from_fn(|_, _| self.next())
+        }
+    }
+
+    /// Random jacobians with a symmetric positive definite M of varied scale (B B^T plus a
+    /// diagonal) and some exact zeros, as a model's structural zeros.
+    fn random_jacobians<const N: usize, const NS: usize, const NU: usize>(
+        rng: &mut Rng,
+    ) -> StaticJacobians<N, NS, NU> {
+        let b = rng.matrix::<N, N>();
+        let scale = SVector::<f64, N>::from_fn(|i, _| 10f64.powi(i as i32));
+        let mut m = b * b.transpose() + SMatrix::<f64, N, N>::identity() * 0.1;
+        for i in 0..N {
+            for k in 0..N {
+                m[(i, k)] *= scale[i] * scale[k];
+            }
+        }
+        let mut j = StaticJacobians {
+            m,
+            c_minus_f: rng.matrix(),
+            q: rng.matrix(),
+            q_d: rng.matrix(),
+            s: [rng.matrix(), rng.matrix(), rng.matrix()],
+            u: rng.matrix(),
+            m_q: [(); N].map(|_| rng.matrix()),
+            m_s: [(); NS].map(|_| rng.matrix()),
+        };
+        j.m_q[0] = SMatrix::zeros();
+        j.q_d[(0, 0)] = 0.0;
+        j
+    }
+
+    /// The static path gives the dynamic path's bits, for random jacobians.
+    fn static_is_dynamic<const N: usize, const NS: usize, const NU: usize, const W: usize>(
+        seed: u64,
+    ) {
+        let mut rng = Rng(seed);
+        for _ in 0..200 {
+            let j = random_jacobians::<N, NS, NU>(&mut rng);
+            let want = linearize(&Jacobians::from(j), &[false; N], "t", "never").unwrap();
+            let got =
+                Linearization::from(linearize_static::<N, NS, NU, W>(&j, "t", "never").unwrap());
+            let bits = |l: &Linearization| -> Vec<u64> {
+                let mut v: Vec<f64> = l.a.iter().chain(l.b.iter()).copied().collect();
+                for e in &l.e {
+                    v.extend(e.iter());
+                }
+                v.extend(l.q_dd.iter());
+                v.into_iter().map(f64::to_bits).collect()
+            };
+            assert_eq!(got.coordinates, want.coordinates);
+            assert_eq!(
+                (got.a.shape(), got.b.shape()),
+                (want.a.shape(), want.b.shape())
+            );
+            for (g, w) in got.e.iter().zip(&want.e) {
+                assert_eq!(g.shape(), w.shape());
+            }
+            assert_eq!(bits(&got), bits(&want));
+        }
+    }
+
+    #[test]
+    fn linearize_static_gives_the_bits_of_linearize() {
+        static_is_dynamic::<3, 3, 1, 16>(1);
+        static_is_dynamic::<3, 7, 1, 28>(2);
+        static_is_dynamic::<2, 3, 0, 13>(3);
+        static_is_dynamic::<1, 0, 2, 4>(4);
+        static_is_dynamic::<5, 1, 3, 16>(5);
+    }
+
+    #[test]
+    fn linearize_static_gives_the_errors_of_linearize() {
+        let mut rng = Rng(6);
+        let base = random_jacobians::<3, 2, 1>(&mut rng);
+        let both = |j: StaticJacobians<3, 2, 1>| {
+            let want = linearize(&Jacobians::from(j), &[false; 3], "t", "cond").unwrap_err();
+            let got = linearize_static::<3, 2, 1, 13>(&j, "t", "cond").unwrap_err();
+            assert_eq!(got, want);
+            got
+        };
+        let mut j = base;
+        j.m[(2, 2)] = -1.0;
+        assert!(matches!(both(j), EomError::SingularMassMatrix { .. }));
+        let mut j = base;
+        j.m[(1, 1)] *= 1e-20;
+        j.m[(0, 1)] = 0.0;
+        j.m[(1, 0)] = 0.0;
+        j.m[(1, 2)] = 0.0;
+        j.m[(2, 1)] = 0.0;
+        assert!(matches!(both(j), EomError::SingularMassMatrix { .. }));
+        let mut j = base;
+        j.m[(0, 2)] = f64::NAN;
+        assert!(matches!(
+            both(j),
+            EomError::Overflow {
+                quantity: "the mass matrix M",
+                ..
+            }
+        ));
+        // Each right-hand side, in the order linearize solves them.
+        let mut j = base;
+        j.c_minus_f[1] = f64::INFINITY;
+        assert!(matches!(
+            both(j),
+            EomError::Overflow {
+                quantity: "the right-hand side",
+                ..
+            }
+        ));
+        for k in 0..6 {
+            let mut j = base;
+            match k {
+                0 => j.q[(1, 0)] = f64::INFINITY,
+                1 => j.q_d[(2, 1)] = f64::NAN,
+                2 => j.u[(0, 0)] = f64::INFINITY,
+                3 => j.m_s[1][(1, 1)] = f64::INFINITY,
+                4 => j.s[1][(2, 1)] = f64::NAN,
+                _ => j.s[2][(0, 0)] = f64::INFINITY,
+            }
+            assert!(
+                matches!(
+                    both(j),
+                    EomError::Overflow {
+                        quantity: "the right-hand side",
+                        ..
+                    }
+                ),
+                "{k}"
+            );
+        }
+        // A finite right-hand side whose solution overflows.
+        let mut j = base;
+        j.m = SMatrix::identity() * 1e-300;
+        j.q_d[(0, 0)] = 1e300;
+        assert!(matches!(
+            both(j),
+            EomError::Overflow {
+                quantity: "the solution of M X = B",
+                ..
+            }
+        ));
     }
 
     #[test]

@@ -4,6 +4,7 @@
 //! The same items are tested in the generator's crate.
 use nalgebra::{
     allocator::Allocator, DMatrix, DVector, DefaultAllocator, DimName, OMatrix, OVector,
+    SMatrix, SVector,
 };
 /// A named quantity of a model: a parameter, coordinate, prescribed motion or input.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -361,6 +362,316 @@ pub fn linearize(
         e,
         q_dd,
     })
+}
+/// The partial derivatives of the residual `r = M q'' + c - f` at one state, as
+/// [`Jacobians`] but in the model's dimensions (N coordinates, NS prescribed motions, NU
+/// inputs), without the heap: what the generated `jacobians_static` functions compute
+/// and [`linearize_static`] takes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StaticJacobians<const N: usize, const NS: usize, const NU: usize> {
+    /// M.
+    pub m: SMatrix<f64, N, N>,
+    /// c - f.
+    pub c_minus_f: SVector<f64, N>,
+    /// d(c - f)/dq.
+    pub q: SMatrix<f64, N, N>,
+    /// d(c - f)/dq'.
+    pub q_d: SMatrix<f64, N, N>,
+    /// d(c - f)/ds, /ds', /ds''.
+    pub s: [SMatrix<f64, N, NS>; 3],
+    /// d(c - f)/du: minus the input matrix.
+    pub u: SMatrix<f64, N, NU>,
+    /// dM/dq_k for each coordinate k.
+    pub m_q: [SMatrix<f64, N, N>; N],
+    /// dM/ds_k for each prescribed motion k.
+    pub m_s: [SMatrix<f64, N, N>; NS],
+}
+impl<const N: usize, const NS: usize, const NU: usize> From<StaticJacobians<N, NS, NU>>
+for Jacobians {
+    fn from(j: StaticJacobians<N, NS, NU>) -> Self {
+        let dynamic = |m: &[f64], cols: usize| DMatrix::from_column_slice(N, cols, m);
+        Jacobians {
+            m: dynamic(j.m.as_slice(), N),
+            c_minus_f: DVector::from_column_slice(j.c_minus_f.as_slice()),
+            q: dynamic(j.q.as_slice(), N),
+            q_d: dynamic(j.q_d.as_slice(), N),
+            s: j.s.map(|s| dynamic(s.as_slice(), NS)),
+            u: dynamic(j.u.as_slice(), NU),
+            m_q: j.m_q.iter().map(|m| dynamic(m.as_slice(), N)).collect(),
+            m_s: j.m_s.iter().map(|m| dynamic(m.as_slice(), N)).collect(),
+        }
+    }
+}
+/// The linearization of `M q'' + c = f` about a state with every coordinate moving, in
+/// the model's dimensions and without the heap: the accelerations and their
+/// derivatives, which are the lower rows of [`Linearization`]'s A, B and E (the upper
+/// rows, d q'/d(q, q', u, s), are (0, I) and zeros). [`Linearization::from`] assembles
+/// them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StaticLinearization<const N: usize, const NS: usize, const NU: usize> {
+    /// The accelerations q''.
+    pub q_dd: SVector<f64, N>,
+    /// d q''/dq: the lower left of A.
+    pub q_dd_q: SMatrix<f64, N, N>,
+    /// d q''/dq': the lower right of A.
+    pub q_dd_q_d: SMatrix<f64, N, N>,
+    /// d q''/du: the lower rows of B.
+    pub q_dd_u: SMatrix<f64, N, NU>,
+    /// d q''/ds, /ds', /ds'': the lower rows of E.
+    pub q_dd_s: [SMatrix<f64, N, NS>; 3],
+}
+impl<
+    const N: usize,
+    const NS: usize,
+    const NU: usize,
+> From<StaticLinearization<N, NS, NU>> for Linearization {
+    fn from(l: StaticLinearization<N, NS, NU>) -> Self {
+        let mut a = DMatrix::zeros(2 * N, 2 * N);
+        for i in 0..N {
+            a[(i, N + i)] = 1.0;
+        }
+        a.view_mut((N, 0), (N, N)).copy_from(&l.q_dd_q);
+        a.view_mut((N, N), (N, N)).copy_from(&l.q_dd_q_d);
+        let lower = |d: &[f64], cols: usize| {
+            let mut out = DMatrix::zeros(2 * N, cols);
+            out.view_mut((N, 0), (N, cols)).copy_from_slice(d);
+            out
+        };
+        Linearization {
+            coordinates: (0..N).collect(),
+            a,
+            b: lower(l.q_dd_u.as_slice(), NU),
+            e: l.q_dd_s.map(|e| lower(e.as_slice(), NS)),
+            q_dd: DVector::from_column_slice(l.q_dd.as_slice()),
+        }
+    }
+}
+/// M = L D L^T of a statically sized M, with the checks of [`solve_mass_matrix_dyn`],
+/// for solving many right-hand sides with one factorization (see
+/// [`accelerations_static`]).
+#[derive(Clone, Copy, Debug)]
+pub struct StaticFactor<const N: usize> {
+    /// L below the diagonal (unit diagonal implied), D on it.
+    l: SMatrix<f64, N, N>,
+    inv_d: SVector<f64, N>,
+}
+impl<const N: usize> StaticFactor<N> {
+    /// The factorization of a finite M, or the error of [`solve_mass_matrix_dyn`]; the
+    /// same operations in the same order, so the same bits.
+    #[inline(always)]
+    fn new(
+        m: &SMatrix<f64, N, N>,
+        model: &'static str,
+        condition: &'static str,
+    ) -> Result<Self, EomError> {
+        let singular = EomError::SingularMassMatrix {
+            model,
+            condition,
+        };
+        let mut l = *m;
+        let mut inv_d = SVector::<f64, N>::zeros();
+        for j in 0..N {
+            let mut d = m[(j, j)];
+            for k in 0..j {
+                d -= l[(j, k)] * l[(j, k)] * l[(k, k)];
+            }
+            if d.is_nan() || d <= 0.0 {
+                return Err(singular);
+            }
+            l[(j, j)] = d;
+            inv_d[j] = 1.0 / d;
+            for i in j + 1..N {
+                let mut v = m[(i, j)];
+                for k in 0..j {
+                    v -= l[(i, k)] * l[(j, k)] * l[(k, k)];
+                }
+                l[(i, j)] = v * inv_d[j];
+            }
+        }
+        let largest = (0..N).map(|i| l[(i, i)]).fold(0.0, f64::max);
+        if (0..N).any(|i| l[(i, i)] <= 1e-12 * largest) {
+            return Err(singular);
+        }
+        Ok(StaticFactor { l, inv_d })
+    }
+    /// Solves `M X = B` in place for the C right-hand sides in the columns of `x`, with
+    /// the operations of [`solve_mass_matrix_dyn`] in its order (the columns are
+    /// independent: compiled with the lanes, they become vector operations).
+    #[inline(always)]
+    fn solve_columns<const C: usize>(&self, x: &mut SMatrix<f64, N, C>) {
+        let l = &self.l;
+        for c in 0..C {
+            for i in 0..N {
+                for k in 0..i {
+                    x[(i, c)] -= l[(i, k)] * x[(k, c)];
+                }
+            }
+            for i in 0..N {
+                x[(i, c)] *= self.inv_d[i];
+            }
+            for i in (0..N).rev() {
+                for k in i + 1..N {
+                    x[(i, c)] -= l[(k, i)] * x[(k, c)];
+                }
+            }
+        }
+    }
+}
+/// dr/dz = d(c - f)/dz + (dM/dz) q'' over the columns z of `base`; `dm[c]` is dM/dz_c
+/// where M depends on z_c (none: `dm` empty).
+#[inline(always)]
+fn with_mass_terms<const N: usize, const C: usize>(
+    base: &SMatrix<f64, N, C>,
+    dm: &[SMatrix<f64, N, N>],
+    q_dd: &SVector<f64, N>,
+) -> SMatrix<f64, N, C> {
+    let mut r = *base;
+    for (c, d) in dm.iter().enumerate().take(C) {
+        for a in 0..N {
+            let mut v = r[(a, c)];
+            for b in 0..N {
+                v += d[(a, b)] * q_dd[b];
+            }
+            r[(a, c)] = v;
+        }
+    }
+    r
+}
+/// Whether every entry is finite, in one pass without branches.
+#[inline(always)]
+fn all_finite(values: &[f64]) -> bool {
+    values.iter().fold(true, |all, v| all & v.is_finite())
+}
+/// q'' solving `M q'' = f - c` for a statically sized M, and the factorization of M for
+/// the right-hand sides of the derivatives ([`linearize_columns`]): the checks,
+/// operations and errors of the first solve of [`linearize`].
+#[inline(always)]
+pub fn accelerations_static<const N: usize>(
+    m: SMatrix<f64, N, N>,
+    c_minus_f: SVector<f64, N>,
+    model: &'static str,
+    condition: &'static str,
+) -> Result<(StaticFactor<N>, SVector<f64, N>), EomError> {
+    check_result(m.as_slice(), model, "the mass matrix M")?;
+    let rhs = -c_minus_f;
+    check_result(rhs.as_slice(), model, "the right-hand side")?;
+    let factor = StaticFactor::new(&m, model, condition)?;
+    let mut q_dd = rhs;
+    factor.solve_columns(&mut q_dd);
+    check_result(q_dd.as_slice(), model, "the solution of M X = B")?;
+    Ok((factor, q_dd))
+}
+/// The right-hand sides dr/dz of the derivatives d q''/dz = -M^-1 dr/dz, as the columns
+/// of one N x W matrix: z = q, q', u, s, s', s'' in turn, the order in which
+/// [`linearize`] solves them, with dr/dz = d(c - f)/dz + (dM/dz) q''.
+#[inline(always)]
+fn right_hand_sides<const N: usize, const NS: usize, const NU: usize, const W: usize>(
+    j: &StaticJacobians<N, NS, NU>,
+    q_dd: &SVector<f64, N>,
+) -> SMatrix<f64, N, W> {
+    let dr_q = with_mass_terms(&j.q, &j.m_q, q_dd);
+    let dr_s = with_mass_terms(&j.s[0], &j.m_s, q_dd);
+    let blocks: [&[f64]; 6] = [
+        dr_q.as_slice(),
+        j.q_d.as_slice(),
+        j.u.as_slice(),
+        dr_s.as_slice(),
+        j.s[1].as_slice(),
+        j.s[2].as_slice(),
+    ];
+    SMatrix::from_iterator(blocks.into_iter().flatten().copied())
+}
+/// The error [`linearize`] returns where the solution of the right-hand sides `dr`
+/// (columns, as [`linearize_columns`] takes them) is not all finite: its checks in its
+/// order, each block's right-hand side and then its solution.
+#[cold]
+fn first_overflow<const N: usize, const W: usize>(
+    factor: &StaticFactor<N>,
+    dr: &SMatrix<f64, N, W>,
+    blocks: [usize; 6],
+    model: &'static str,
+) -> EomError {
+    let mut x = *dr;
+    factor.solve_columns(&mut x);
+    let mut col = 0;
+    for cols in blocks {
+        if !dr.columns(col, cols).iter().all(|v| v.is_finite()) {
+            return EomError::Overflow {
+                model,
+                quantity: "the right-hand side",
+            };
+        }
+        if !x.columns(col, cols).iter().all(|v| v.is_finite()) {
+            break;
+        }
+        col += cols;
+    }
+    EomError::Overflow {
+        model,
+        quantity: "the solution of M X = B",
+    }
+}
+/// Columns `col..col + C` of `x`, negated: one block of d q''/dz.
+#[inline(always)]
+fn negated_columns<const N: usize, const C: usize, const W: usize>(
+    x: &SMatrix<f64, N, W>,
+    col: usize,
+) -> SMatrix<f64, N, C> {
+    -x.fixed_columns::<C>(col)
+}
+/// The derivatives d q''/dz = -M^-1 dr/dz, given the factorization of M and q'' of
+/// [`accelerations_static`] and the W = 2N + NU + 3NS right-hand sides dr/dz as the
+/// columns of `dr` (z = q, q', u, s, s', s'' in turn): per right-hand side the
+/// operations of [`linearize`] in its order, checked after in one pass; the errors are
+/// those of [`linearize`].
+#[inline(always)]
+pub fn linearize_columns<
+    const N: usize,
+    const NS: usize,
+    const NU: usize,
+    const W: usize,
+>(
+    factor: &StaticFactor<N>,
+    q_dd: SVector<f64, N>,
+    dr: SMatrix<f64, N, W>,
+    model: &'static str,
+) -> Result<StaticLinearization<N, NS, NU>, EomError> {
+    const { assert!(W == 2 * N + NU + 3 * NS, "W counts the right-hand sides") };
+    let mut x = dr;
+    factor.solve_columns(&mut x);
+    if !all_finite(x.as_slice()) {
+        return Err(first_overflow(factor, &dr, [N, N, NU, NS, NS, NS], model));
+    }
+    let s = 2 * N + NU;
+    Ok(StaticLinearization {
+        q_dd,
+        q_dd_q: negated_columns(&x, 0),
+        q_dd_q_d: negated_columns(&x, N),
+        q_dd_u: negated_columns(&x, 2 * N),
+        q_dd_s: [
+            negated_columns(&x, s),
+            negated_columns(&x, s + NS),
+            negated_columns(&x, s + 2 * NS),
+        ],
+    })
+}
+/// [`linearize`] with nothing held, in the model's dimensions and without the heap: the
+/// same operations in the same order, so the same bits and the same errors. M is
+/// factored once for the W = 2N + NU + 3NS right-hand sides of the derivatives, which are
+/// solved side by side.
+#[inline(always)]
+pub fn linearize_static<
+    const N: usize,
+    const NS: usize,
+    const NU: usize,
+    const W: usize,
+>(
+    j: &StaticJacobians<N, NS, NU>,
+    model: &'static str,
+    condition: &'static str,
+) -> Result<StaticLinearization<N, NS, NU>, EomError> {
+    let (factor, q_dd) = accelerations_static(j.m, j.c_minus_f, model, condition)?;
+    linearize_columns(&factor, q_dd, right_hand_sides::<N, NS, NU, W>(j, &q_dd), model)
 }
 /// The one interface of every generated model: what it is made of and what it computes,
 /// over slices, so that a simulator, a linear analysis or a controller works for any

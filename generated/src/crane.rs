@@ -774,42 +774,42 @@ pub fn generalized_forces(u: &Inputs) -> Vector3<f64> {
     let f_y = u.f_y;
     Vector3::new(f_y, 0.0, 0.0)
 }
-/// The partial derivatives of the residual `M q'' + c - f`, derived symbolically: M, c - f and their derivatives with respect to q, q', the prescribed motions with their rates and accelerations, and the inputs (see [`crate::Jacobians`]); [`linearization`] makes the state-space matrices of them.
-pub fn jacobians(
+/// The partial derivatives of the residual `M q'' + c - f`, derived symbolically: M, c - f and their derivatives with respect to q, q', the prescribed motions with their rates and accelerations, and the inputs, in the model's dimensions and without the heap (see [`crate::StaticJacobians`]); [`jacobians`] gives the same values as [`crate::Jacobians`], and [`linearization_static`] makes the state-space matrices of them.
+pub fn jacobians_static(
     p: &Params,
     q: &Vector3<f64>,
     q_d: &Vector3<f64>,
     s: &Prescribed,
     u: &Inputs,
-) -> crate::Jacobians {
+) -> crate::StaticJacobians<3, 3, 1> {
     #[cfg(target_arch = "x86_64")]
     if let Some(lanes) = crate::trig::Avx2::detect() {
-        return unsafe { jacobians_avx2(lanes, p, q, q_d, s, u) };
+        return unsafe { jacobians_static_avx2(lanes, p, q, q_d, s, u) };
     }
-    jacobians_in(crate::trig::Baseline, p, q, q_d, s, u)
+    jacobians_static_in(crate::trig::Baseline, p, q, q_d, s, u)
 }
-/// [`jacobians`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+/// [`jacobians_static`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn jacobians_avx2(
+fn jacobians_static_avx2(
     lanes: crate::trig::Avx2,
     p: &Params,
     q: &Vector3<f64>,
     q_d: &Vector3<f64>,
     s: &Prescribed,
     u: &Inputs,
-) -> crate::Jacobians {
-    jacobians_in(lanes, p, q, q_d, s, u)
+) -> crate::StaticJacobians<3, 3, 1> {
+    jacobians_static_in(lanes, p, q, q_d, s, u)
 }
 #[inline(always)]
-fn jacobians_in<L: crate::trig::Lanes>(
+fn jacobians_static_in<L: crate::trig::Lanes>(
     lanes: L,
     p: &Params,
     q: &Vector3<f64>,
     q_d: &Vector3<f64>,
     s: &Prescribed,
     u: &Inputs,
-) -> crate::Jacobians {
+) -> crate::StaticJacobians<3, 3, 1> {
     let g = p.g;
     let h = p.h;
     let l = p.l;
@@ -933,30 +933,21 @@ fn jacobians_in<L: crate::trig::Lanes>(
     let ms2_1_2_0 = rqd2_1_0 * l_m_p;
     let ms2_1_3_0 = c_phi * l_m_p_s_delta_m_psi_c_theta;
     let ms3_1_3_0 = -mq3_1_3_0;
-    crate::Jacobians {
-        m: nalgebra::DMatrix::from_row_slice(
-            3,
-            3,
+    crate::StaticJacobians {
+        m: nalgebra::SMatrix::from_row_slice(
             &[m11_0, m12_3, m13_0, m12_3, l2_m_p, 0.0, m13_0, 0.0, m33_0 * l2_m_p],
         ),
-        c_minus_f: nalgebra::DMatrix::from_row_slice(
-                3,
-                1,
-                &[
-                    (m_p * (r1_6 - r1_7 - r1_12 + r1_14) + m_t * (r1_14 - r1_7 - r1_12))
-                        * s_phi - f_y - m_p * (r1_0 + r1_1 * c_phi * l_s_theta + r1_3)
-                        - m_t * (r1_0 + r1_3),
-                    ((r2_1 + r2_2 + r2_10 + r2_17) * s_theta
-                        + (phi_d * (r2_19 - 2.0 * r2_12) - r2_20) * c_theta) * l_m_p,
-                    (r3_0 - 2.0 * l_s_theta * delta_d_theta_d + r3_1 + r3_3)
-                        * c_theta_l_m_p,
-                ],
-            )
-            .column(0)
-            .into_owned(),
-        q: nalgebra::DMatrix::from_row_slice(
-            3,
-            3,
+        c_minus_f: nalgebra::SVector::from_column_slice(
+            &[
+                (m_p * (r1_6 - r1_7 - r1_12 + r1_14) + m_t * (r1_14 - r1_7 - r1_12))
+                    * s_phi - f_y - m_p * (r1_0 + r1_1 * c_phi * l_s_theta + r1_3)
+                    - m_t * (r1_0 + r1_3),
+                ((r2_1 + r2_2 + r2_10 + r2_17) * s_theta
+                    + (phi_d * (r2_19 - 2.0 * r2_12) - r2_20) * c_theta) * l_m_p,
+                (r3_0 - 2.0 * l_s_theta * delta_d_theta_d + r3_1 + r3_3) * c_theta_l_m_p,
+            ],
+        ),
+        q: nalgebra::SMatrix::from_row_slice(
             &[
                 -m_p * rq1_1_0 - m_t * rq1_1_0,
                 -(r2_0 * c_delta_m_psi_s_theta_s_phi
@@ -975,9 +966,7 @@ fn jacobians_in<L: crate::trig::Lanes>(
                 (r2_2 + r2_10 + r2_17) * c_theta_l_m_p,
             ],
         ),
-        q_d: nalgebra::DMatrix::from_row_slice(
-            3,
-            3,
+        q_d: nalgebra::SMatrix::from_row_slice(
             &[
                 0.0,
                 2.0 * (theta_d * rqd1_2_0 - delta_d * s_delta_m_psi_s_theta_s_phi)
@@ -993,9 +982,7 @@ fn jacobians_in<L: crate::trig::Lanes>(
             ],
         ),
         s: [
-            nalgebra::DMatrix::from_row_slice(
-                3,
-                3,
+            nalgebra::SMatrix::from_row_slice(
                 &[
                     0.0,
                     r1_8 * h_t + r1_1 * l_m_p * s_theta_s_phi
@@ -1014,9 +1001,7 @@ fn jacobians_in<L: crate::trig::Lanes>(
                     (rq2_3_1 * c_delta_m_psi + r3_2 * s_delta_m_psi) * c_theta_l_m_p,
                 ],
             ),
-            nalgebra::DMatrix::from_row_slice(
-                3,
-                3,
+            nalgebra::SMatrix::from_row_slice(
                 &[
                     0.0,
                     -2.0 * m11_0 * y_phi_d,
@@ -1040,9 +1025,7 @@ fn jacobians_in<L: crate::trig::Lanes>(
                             - r1_11 * psi_d_s_delta_m_psi) * c_theta_l_m_p,
                 ],
             ),
-            nalgebra::DMatrix::from_row_slice(
-                3,
-                3,
+            nalgebra::SMatrix::from_row_slice(
                 &[
                     c_psi * t_s_phi,
                     -h_t,
@@ -1056,22 +1039,346 @@ fn jacobians_in<L: crate::trig::Lanes>(
                 ],
             ),
         ],
-        u: nalgebra::DMatrix::from_row_slice(3, 1, &[-1.0, 0.0, 0.0]),
-        m_q: vec![
-            nalgebra::DMatrix::from_row_slice(3, 3, & [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0]), nalgebra::DMatrix::from_row_slice(3, 3, & [0.0, mq2_1_2_0,
-            mq2_1_3_1, mq2_1_2_0, 0.0, 0.0, mq2_1_3_1, 0.0, - 2.0 *
-            m_p_c_theta_l2_s_theta]), nalgebra::DMatrix::from_row_slice(3, 3, & [0.0,
-            mq2_1_3_1, mq3_1_3_0, mq2_1_3_1, 0.0, 0.0, mq3_1_3_0, 0.0, 0.0])
+        u: nalgebra::SVector::from_column_slice(&[-1.0, 0.0, 0.0]),
+        m_q: [
+            nalgebra::SMatrix::zeros(),
+            nalgebra::SMatrix::from_row_slice(
+                &[
+                    0.0,
+                    mq2_1_2_0,
+                    mq2_1_3_1,
+                    mq2_1_2_0,
+                    0.0,
+                    0.0,
+                    mq2_1_3_1,
+                    0.0,
+                    -2.0 * m_p_c_theta_l2_s_theta,
+                ],
+            ),
+            nalgebra::SMatrix::from_row_slice(
+                &[0.0, mq2_1_3_1, mq3_1_3_0, mq2_1_3_1, 0.0, 0.0, mq3_1_3_0, 0.0, 0.0],
+            ),
         ],
-        m_s: vec![
-            nalgebra::DMatrix::from_row_slice(3, 3, & [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0]), nalgebra::DMatrix::from_row_slice(3, 3, & [0.0, ms2_1_2_0,
-            ms2_1_3_0, ms2_1_2_0, 0.0, 0.0, ms2_1_3_0, 0.0, 0.0]),
-            nalgebra::DMatrix::from_row_slice(3, 3, & [0.0, mq2_1_3_0, ms3_1_3_0,
-            mq2_1_3_0, 0.0, 0.0, ms3_1_3_0, 0.0, 0.0])
+        m_s: [
+            nalgebra::SMatrix::zeros(),
+            nalgebra::SMatrix::from_row_slice(
+                &[0.0, ms2_1_2_0, ms2_1_3_0, ms2_1_2_0, 0.0, 0.0, ms2_1_3_0, 0.0, 0.0],
+            ),
+            nalgebra::SMatrix::from_row_slice(
+                &[0.0, mq2_1_3_0, ms3_1_3_0, mq2_1_3_0, 0.0, 0.0, ms3_1_3_0, 0.0, 0.0],
+            ),
         ],
     }
+}
+/// The linearization about the state (q, q') with the prescribed motions and inputs as given, in the model's dimensions and without the heap: q'' and its derivatives, the lower rows of A, B and E (see [`crate::StaticLinearization`]). The derivatives are those of [`jacobians_static`], computed here in the same function: q'' solves M q'' = f - c, then d q''/dz = -M^-1 (d(c - f)/dz + (dM/dz) q'') for every variable z, the mass terms written out where dM/dz is not zero.
+///
+/// Errors: [`EomError::NonFinite`] naming the first input that is NaN or infinite, [`EomError::Overflow`] when M, a right-hand side or a solution is not finite for finite inputs, [`EomError::SingularMassMatrix`] when M is not positive definite (theta = +-90 deg, the load level with the trolley, or a non-positive mass or length).
+pub fn linearization_static(
+    p: &Params,
+    q: &Vector3<f64>,
+    q_d: &Vector3<f64>,
+    s: &Prescribed,
+    u: &Inputs,
+) -> Result<crate::StaticLinearization<3, 3, 1>, EomError> {
+    crate::common::check_finite(
+        &[
+            "m_t",
+            "m_p",
+            "h",
+            "l",
+            "x",
+            "g",
+            "y",
+            "y_d",
+            "theta",
+            "theta_d",
+            "delta",
+            "delta_d",
+            "z",
+            "z_d",
+            "z_dd",
+            "phi",
+            "phi_d",
+            "phi_dd",
+            "psi",
+            "psi_d",
+            "psi_dd",
+            "f_y",
+        ],
+        [
+            p.m_t,
+            p.m_p,
+            p.h,
+            p.l,
+            p.x,
+            p.g,
+            q[0],
+            q_d[0],
+            q[1],
+            q_d[1],
+            q[2],
+            q_d[2],
+            s.z,
+            s.z_d,
+            s.z_dd,
+            s.phi,
+            s.phi_d,
+            s.phi_dd,
+            s.psi,
+            s.psi_d,
+            s.psi_dd,
+            u.f_y,
+        ],
+    )?;
+    #[cfg(target_arch = "x86_64")]
+    if let Some(lanes) = crate::trig::Avx2::detect() {
+        return unsafe { linearization_static_avx2(lanes, p, q, q_d, s, u) };
+    }
+    linearization_static_in(crate::trig::Baseline, p, q, q_d, s, u)
+}
+/// [`linearization_static`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn linearization_static_avx2(
+    lanes: crate::trig::Avx2,
+    p: &Params,
+    q: &Vector3<f64>,
+    q_d: &Vector3<f64>,
+    s: &Prescribed,
+    u: &Inputs,
+) -> Result<crate::StaticLinearization<3, 3, 1>, EomError> {
+    linearization_static_in(lanes, p, q, q_d, s, u)
+}
+#[inline(always)]
+fn linearization_static_in<L: crate::trig::Lanes>(
+    lanes: L,
+    p: &Params,
+    q: &Vector3<f64>,
+    q_d: &Vector3<f64>,
+    s: &Prescribed,
+    u: &Inputs,
+) -> Result<crate::StaticLinearization<3, 3, 1>, EomError> {
+    let g = p.g;
+    let h = p.h;
+    let l = p.l;
+    let m_p = p.m_p;
+    let m_t = p.m_t;
+    let x = p.x;
+    let delta = q[2];
+    let delta_d = q_d[2];
+    let theta = q[1];
+    let theta_d = q_d[1];
+    let y = q[0];
+    let y_d = q_d[0];
+    let phi = s.phi;
+    let phi_d = s.phi_d;
+    let phi_dd = s.phi_dd;
+    let psi = s.psi;
+    let psi_d = s.psi_d;
+    let psi_dd = s.psi_dd;
+    let z_dd = s.z_dd;
+    let f_y = u.f_y;
+    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = lanes
+        .sin_cos_n([delta, phi, psi, theta]);
+    let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
+    let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
+    let m11_0 = m_p + m_t;
+    let s_theta_s_phi = s_theta * s_phi;
+    let c_delta_m_psi_s_theta_s_phi = c_delta_m_psi * s_theta_s_phi;
+    let m12_0 = c_delta_m_psi_s_theta_s_phi;
+    let m12_1 = c_theta * c_phi;
+    let m12_2 = m12_0 + m12_1;
+    let l_m_p = l * m_p;
+    let m12_3 = m12_2 * l_m_p;
+    let s_delta_m_psi_c_theta = s_delta_m_psi * c_theta;
+    let s_phi_l_m_p = s_phi * l_m_p;
+    let m13_0 = s_delta_m_psi_c_theta * s_phi_l_m_p;
+    let m22_0 = l.powi(2);
+    let l2_m_p = m22_0 * m_p;
+    let m33_0 = c_theta.powi(2);
+    let r1_0 = h * phi_dd;
+    let r1_1 = theta_d.powi(2);
+    let r1_2 = phi_d.powi(2);
+    let r1_3 = y * r1_2;
+    let c_theta_c_delta_m_psi = c_theta * c_delta_m_psi;
+    let r1_4 = delta_d * c_theta_c_delta_m_psi;
+    let theta_d_s_theta = theta_d * s_theta;
+    let r1_5 = s_delta_m_psi * theta_d_s_theta;
+    let r1_6 = l * (delta_d * (r1_4 - 2.0 * r1_5) + r1_1 * c_theta_c_delta_m_psi);
+    let r1_7 = x * psi_dd;
+    let r1_8 = psi_d.powi(2);
+    let r1_9 = h * c_phi;
+    let r1_10 = y * s_phi;
+    let r1_11 = r1_9 + r1_10;
+    let r1_12 = r1_8 * r1_11;
+    let r1_13 = g + z_dd;
+    let r1_14 = r1_13 * c_psi;
+    let l_s_theta = l * s_theta;
+    let r2_0 = delta_d.powi(2);
+    let l_delta_d2 = l * r2_0;
+    let r2_1 = c_theta * l_delta_d2;
+    let r2_2 = r1_13 * c_delta;
+    let r2_3 = r1_2 + r1_8;
+    let r2_4 = r1_0 + y * r2_3;
+    let r2_5 = r2_4 * s_phi;
+    let r2_6 = -r1_2 - r1_8;
+    let r2_7 = y * phi_dd;
+    let r2_8 = y_d * phi_d;
+    let r2_9 = (h * r2_6 + r2_7 + 2.0 * r2_8) * c_phi - r1_7 - r2_5;
+    let r2_10 = r2_9 * c_delta_m_psi;
+    let r2_11 = x * psi_d;
+    let r2_12 = y_d * s_phi;
+    let r2_13 = h * s_phi;
+    let r2_14 = y * c_phi;
+    let r2_15 = psi_dd * r1_11;
+    let r2_16 = psi_d * (2.0 * r2_12 - r2_11 + phi_d * (2.0 * (r2_14 - r2_13))) + r2_15;
+    let r2_17 = r2_16 * s_delta_m_psi;
+    let r2_18 = r2_13 - r2_14;
+    let r2_19 = phi_d * r2_18;
+    let r2_20 = phi_dd * r1_11;
+    let r3_0 = r1_13 * s_delta;
+    let r3_1 = r2_9 * s_delta_m_psi;
+    let r3_2 = psi_d * (r2_11 - 2.0 * r2_12 + phi_d * (2.0 * (r2_13 - r2_14))) - r2_15;
+    let r3_3 = r3_2 * c_delta_m_psi;
+    let delta_d_theta_d = delta_d * theta_d;
+    let c_theta_l_m_p = c_theta * l_m_p;
+    let rq1_1_0 = r1_2 + r1_8 * s_phi.powi(2);
+    let p24 = delta_d * s_delta_m_psi_c_theta;
+    let rq1_3_0 = delta_d * (p24 + 2.0 * c_delta_m_psi * theta_d_s_theta)
+        + r1_1 * s_delta_m_psi_c_theta;
+    let psi_d_s_delta_m_psi = psi_d * s_delta_m_psi;
+    let rq2_2_0 = r2_14 - r2_13;
+    let rq2_2_1 = phi_d * rq2_2_0;
+    let rq2_3_0 = h * r2_3 - r2_7 - 2.0 * r2_8;
+    let rq2_3_1 = r1_7 + r2_5 + rq2_3_0 * c_phi;
+    let rq2_3_2 = rq2_3_1 * s_delta_m_psi - r3_0 + r2_16 * c_delta_m_psi;
+    let t_s_theta = rq2_3_2 * s_theta;
+    let psi_d_c_delta_m_psi = psi_d * c_delta_m_psi;
+    let s_phi_c_theta = s_phi * c_theta;
+    let c_delta_m_psi_s_phi_c_theta = c_delta_m_psi * s_phi_c_theta;
+    let s_theta_c_phi = s_theta * c_phi;
+    let rqd1_2_0 = c_delta_m_psi_s_phi_c_theta - s_theta_c_phi;
+    let s_delta_m_psi_s_theta_s_phi = s_delta_m_psi * s_theta_s_phi;
+    let rqd2_1_0 = c_delta_m_psi * s_theta_c_phi - s_phi_c_theta;
+    let m_p_c_theta = m_p * c_theta;
+    let l2_s_theta = m22_0 * s_theta;
+    let m_p_c_theta_l2_s_theta = m_p_c_theta * l2_s_theta;
+    let rqd2_3_0 = delta_d * m_p_c_theta_l2_s_theta;
+    let h_t = h * m11_0;
+    let t_s_psi = r1_13 * s_psi;
+    let rs2_2_0 = y_d * c_phi;
+    let rs2_2_1 = phi_d * r1_11;
+    let rs2_2_2 = phi_d * (-r1_9 - r1_10);
+    let rs2_2_3 = rq2_3_0 * s_phi - r2_4 * c_phi;
+    let s_theta_l_m_p = s_theta * l_m_p;
+    let y_phi_d = y * phi_d;
+    let t_s_phi = m11_0 * s_phi;
+    let l_m_p_s_delta_m_psi_c_theta = l_m_p * s_delta_m_psi_c_theta;
+    let mq2_1_2_0 = rqd1_2_0 * l_m_p;
+    let mq2_1_3_0 = l_m_p * s_delta_m_psi_s_theta_s_phi;
+    let mq2_1_3_1 = -mq2_1_3_0;
+    let mq3_1_3_0 = l_m_p * c_delta_m_psi_s_phi_c_theta;
+    let ms2_1_2_0 = rqd2_1_0 * l_m_p;
+    let ms2_1_3_0 = c_phi * l_m_p_s_delta_m_psi_c_theta;
+    let ms3_1_3_0 = -mq3_1_3_0;
+    let (factor, q_dd) = crate::common::accelerations_static(
+        nalgebra::SMatrix::from_row_slice(
+            &[m11_0, m12_3, m13_0, m12_3, l2_m_p, 0.0, m13_0, 0.0, m33_0 * l2_m_p],
+        ),
+        nalgebra::SVector::from_column_slice(
+            &[
+                (m_p * (r1_6 - r1_7 - r1_12 + r1_14) + m_t * (r1_14 - r1_7 - r1_12))
+                    * s_phi - f_y - m_p * (r1_0 + r1_1 * c_phi * l_s_theta + r1_3)
+                    - m_t * (r1_0 + r1_3),
+                ((r2_1 + r2_2 + r2_10 + r2_17) * s_theta
+                    + (phi_d * (r2_19 - 2.0 * r2_12) - r2_20) * c_theta) * l_m_p,
+                (r3_0 - 2.0 * l_s_theta * delta_d_theta_d + r3_1 + r3_3) * c_theta_l_m_p,
+            ],
+        ),
+        MODEL,
+        SINGULAR,
+    )?;
+    let dr: nalgebra::SMatrix<f64, 3, 16> = nalgebra::SMatrix::from_column_slice(
+        &[
+            -m_p * rq1_1_0 - m_t * rq1_1_0,
+            (((2.0 * phi_d * psi_d_s_delta_m_psi + phi_dd * c_delta_m_psi) * c_phi
+                + (psi_dd * s_delta_m_psi + r2_6 * c_delta_m_psi) * s_phi) * s_theta
+                - (r1_2 * c_phi + phi_dd * s_phi) * c_theta) * l_m_p,
+            ((phi_dd * s_delta_m_psi - 2.0 * phi_d * psi_d_c_delta_m_psi) * c_phi
+                + (-psi_dd * c_delta_m_psi - r2_3 * s_delta_m_psi) * s_phi)
+                * c_theta_l_m_p,
+            -(r2_0 * c_delta_m_psi_s_theta_s_phi
+                + theta_d * (2.0 * s_phi * p24 + theta_d * m12_2)) * l_m_p
+                + mq2_1_2_0 * q_dd[1] + mq2_1_3_1 * q_dd[2],
+            ((2.0 * r2_1 + r2_2 + r2_10 + r2_17) * c_theta - l_delta_d2
+                + (phi_d * (2.0 * r2_12 + rq2_2_1) + r2_20) * s_theta) * l_m_p
+                + mq2_1_2_0 * q_dd[0],
+            (2.0 * l * (1.0 - 2.0 * m33_0) * delta_d_theta_d + t_s_theta) * l_m_p
+                + mq2_1_3_1 * q_dd[0] + -2.0 * m_p_c_theta_l2_s_theta * q_dd[2],
+            -rq1_3_0 * s_phi_l_m_p + mq2_1_3_1 * q_dd[1] + mq3_1_3_0 * q_dd[2],
+            l_m_p * t_s_theta + mq2_1_3_1 * q_dd[0],
+            (r2_2 + r2_10 + r2_17) * c_theta_l_m_p + mq3_1_3_0 * q_dd[0],
+            0.0,
+            2.0 * (phi_d * rqd2_1_0 + s_theta_s_phi * psi_d_s_delta_m_psi) * l_m_p,
+            2.0 * (phi_d * s_delta_m_psi * c_phi - s_phi * psi_d_c_delta_m_psi)
+                * c_theta_l_m_p,
+            2.0 * (theta_d * rqd1_2_0 - delta_d * s_delta_m_psi_s_theta_s_phi) * l_m_p,
+            0.0,
+            -2.0 * rqd2_3_0,
+            2.0 * (r1_4 - r1_5) * s_phi_l_m_p,
+            2.0 * rqd2_3_0,
+            -2.0 * m22_0 * m_p_c_theta * theta_d_s_theta,
+            -1.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            r1_8 * h_t + r1_1 * l_m_p * s_theta_s_phi
+                + (m_p * (r1_6 - r1_7 - 2.0 * r1_12 + r1_14)
+                    + m_t * (r1_14 - r1_7 - 2.0 * r1_12)) * c_phi + ms2_1_2_0 * q_dd[1]
+                + ms2_1_3_0 * q_dd[2],
+            ((phi_d * (rs2_2_1 - 2.0 * rs2_2_0) + phi_dd * r2_18) * c_theta
+                + ((psi_d * (2.0 * (rs2_2_0 + rs2_2_2)) + psi_dd * rq2_2_0)
+                    * s_delta_m_psi + rs2_2_3 * c_delta_m_psi) * s_theta) * l_m_p
+                + ms2_1_2_0 * q_dd[0],
+            ((psi_d * (2.0 * (rs2_2_1 - rs2_2_0)) + psi_dd * r2_18) * c_delta_m_psi
+                + rs2_2_3 * s_delta_m_psi) * c_theta_l_m_p + ms2_1_3_0 * q_dd[0],
+            (m_p * (l * rq1_3_0 - t_s_psi) - m_t * t_s_psi) * s_phi + mq2_1_3_0 * q_dd[1]
+                + ms3_1_3_0 * q_dd[2],
+            (r3_1 + r3_3) * s_theta_l_m_p + mq2_1_3_0 * q_dd[0],
+            (rq2_3_1 * c_delta_m_psi + r3_2 * s_delta_m_psi) * c_theta_l_m_p
+                + ms3_1_3_0 * q_dd[0],
+            0.0,
+            0.0,
+            0.0,
+            -2.0 * m11_0 * y_phi_d,
+            2.0
+                * ((r2_19 - r2_12) * c_theta
+                    + ((y * psi_d_s_delta_m_psi + (y_d - h * phi_d) * c_delta_m_psi)
+                        * c_phi
+                        - (h * psi_d_s_delta_m_psi + c_delta_m_psi * y_phi_d) * s_phi)
+                        * s_theta) * l_m_p,
+            2.0 * (r2_18 * psi_d_c_delta_m_psi + (rs2_2_0 + rs2_2_2) * s_delta_m_psi)
+                * c_theta_l_m_p,
+            -2.0 * psi_d * (c_phi * h_t + y * t_s_phi) * s_phi,
+            2.0
+                * ((r2_12 - r2_11 + rq2_2_1) * s_delta_m_psi
+                    - r1_11 * psi_d_c_delta_m_psi) * s_theta_l_m_p,
+            2.0 * ((r2_11 - r2_12 + r2_19) * c_delta_m_psi - r1_11 * psi_d_s_delta_m_psi)
+                * c_theta_l_m_p,
+            c_psi * t_s_phi,
+            c_delta * s_theta_l_m_p,
+            s_delta * c_theta_l_m_p,
+            -h_t,
+            (h * (-m12_0 - m12_1) + y * rqd2_1_0) * l_m_p,
+            rq2_2_0 * l_m_p_s_delta_m_psi_c_theta,
+            -x * t_s_phi,
+            (r1_11 * s_delta_m_psi - x * c_delta_m_psi) * s_theta_l_m_p,
+            -(x * s_delta_m_psi + r1_11 * c_delta_m_psi) * c_theta_l_m_p,
+        ],
+    );
+    crate::common::linearize_columns(&factor, q_dd, dr, MODEL)
 }
 /** The accelerations q'' = (y, theta, delta)'' solving `M q'' = f - c`.
 
@@ -1137,7 +1444,17 @@ pub fn accelerations(
     let rhs = generalized_forces(u) - c;
     crate::common::solve_mass_matrix(m, rhs, MODEL, SINGULAR)
 }
-/// The linearization about the state (q, q') with the prescribed motions and inputs as given: x = (q, q'), x' = A x + B u + E0 s + E1 s' + E2 s'' to first order in the deviations (see [`crate::Linearization`]); the derivatives are those of [`jacobians`], the accelerations solve M q'' = f - c.
+/// The partial derivatives of the residual `M q'' + c - f` as [`crate::Jacobians`], for the [`crate::Model`] interface: the values of [`jacobians_static`].
+pub fn jacobians(
+    p: &Params,
+    q: &Vector3<f64>,
+    q_d: &Vector3<f64>,
+    s: &Prescribed,
+    u: &Inputs,
+) -> crate::Jacobians {
+    jacobians_static(p, q, q_d, s, u).into()
+}
+/// The linearization about the state (q, q') with the prescribed motions and inputs as given: x = (q, q'), x' = A x + B u + E0 s + E1 s' + E2 s'' to first order in the deviations (see [`crate::Linearization`]), assembled from [`linearization_static`].
 pub fn linearization(
     p: &Params,
     q: &Vector3<f64>,
@@ -1145,58 +1462,7 @@ pub fn linearization(
     s: &Prescribed,
     u: &Inputs,
 ) -> Result<crate::Linearization, EomError> {
-    crate::common::check_finite(
-        &[
-            "m_t",
-            "m_p",
-            "h",
-            "l",
-            "x",
-            "g",
-            "y",
-            "y_d",
-            "theta",
-            "theta_d",
-            "delta",
-            "delta_d",
-            "z",
-            "z_d",
-            "z_dd",
-            "phi",
-            "phi_d",
-            "phi_dd",
-            "psi",
-            "psi_d",
-            "psi_dd",
-            "f_y",
-        ],
-        [
-            p.m_t,
-            p.m_p,
-            p.h,
-            p.l,
-            p.x,
-            p.g,
-            q[0],
-            q_d[0],
-            q[1],
-            q_d[1],
-            q[2],
-            q_d[2],
-            s.z,
-            s.z_d,
-            s.z_dd,
-            s.phi,
-            s.phi_d,
-            s.phi_dd,
-            s.psi,
-            s.psi_d,
-            s.psi_dd,
-            u.f_y,
-        ],
-    )?;
-    let j = jacobians(p, q, q_d, s, u);
-    crate::linearize(&j, &[false; 3], MODEL, SINGULAR)
+    linearization_static(p, q, q_d, s, u).map(crate::Linearization::from)
 }
 #[allow(unused_variables)]
 impl crate::Model for Params {

@@ -1257,42 +1257,42 @@ pub fn generalized_forces(p: &Params, q_d: &Vector3<f64>, u: &Inputs) -> Vector3
     let f_y = u.f_y;
     Vector3::new(f_y, -b * theta_d, -b * delta_d)
 }
-/// The partial derivatives of the residual `M q'' + c - f`, derived symbolically: M, c - f and their derivatives with respect to q, q', the prescribed motions with their rates and accelerations, and the inputs (see [`crate::Jacobians`]); [`linearization`] makes the state-space matrices of them.
-pub fn jacobians(
+/// The partial derivatives of the residual `M q'' + c - f`, derived symbolically: M, c - f and their derivatives with respect to q, q', the prescribed motions with their rates and accelerations, and the inputs, in the model's dimensions and without the heap (see [`crate::StaticJacobians`]); [`jacobians`] gives the same values as [`crate::Jacobians`], and [`linearization_static`] makes the state-space matrices of them.
+pub fn jacobians_static(
     p: &Params,
     q: &Vector3<f64>,
     q_d: &Vector3<f64>,
     s: &Prescribed,
     u: &Inputs,
-) -> crate::Jacobians {
+) -> crate::StaticJacobians<3, 7, 1> {
     #[cfg(target_arch = "x86_64")]
     if let Some(lanes) = crate::trig::Avx2::detect() {
-        return unsafe { jacobians_avx2(lanes, p, q, q_d, s, u) };
+        return unsafe { jacobians_static_avx2(lanes, p, q, q_d, s, u) };
     }
-    jacobians_in(crate::trig::Baseline, p, q, q_d, s, u)
+    jacobians_static_in(crate::trig::Baseline, p, q, q_d, s, u)
 }
-/// [`jacobians`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+/// [`jacobians_static`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn jacobians_avx2(
+fn jacobians_static_avx2(
     lanes: crate::trig::Avx2,
     p: &Params,
     q: &Vector3<f64>,
     q_d: &Vector3<f64>,
     s: &Prescribed,
     u: &Inputs,
-) -> crate::Jacobians {
-    jacobians_in(lanes, p, q, q_d, s, u)
+) -> crate::StaticJacobians<3, 7, 1> {
+    jacobians_static_in(lanes, p, q, q_d, s, u)
 }
 #[inline(always)]
-fn jacobians_in<L: crate::trig::Lanes>(
+fn jacobians_static_in<L: crate::trig::Lanes>(
     lanes: L,
     p: &Params,
     q: &Vector3<f64>,
     q_d: &Vector3<f64>,
     s: &Prescribed,
     u: &Inputs,
-) -> crate::Jacobians {
+) -> crate::StaticJacobians<3, 7, 1> {
     let b = p.b;
     let g = p.g;
     let h = p.h;
@@ -1620,41 +1620,31 @@ fn jacobians_in<L: crate::trig::Lanes>(
     let ms6_1_3_0 = m12_6 * m_p_l_c_delta_c_theta;
     let ms7_1_2_0 = m_p * m12_7;
     let ms7_1_3_0 = m13_4 * m_p_c_theta;
-    crate::Jacobians {
-        m: nalgebra::DMatrix::from_row_slice(
-            3,
-            3,
+    crate::StaticJacobians {
+        m: nalgebra::SMatrix::from_row_slice(
             &[m11_0, m12_8, m13_5, m12_8, m_p_l2, 0.0, m13_5, 0.0, m33_0 * m_p_l2],
         ),
-        c_minus_f: nalgebra::DMatrix::from_row_slice(
-                3,
-                1,
-                &[
-                    m_p
-                        * (r1_2 + r1_6
-                            + (2.0 * r1_7 + r1_10 + r1_19 * s_chi + r1_21 * c_chi)
-                                * c_phi
-                            + ((g + z_dd + 2.0 * r1_28
-                                + chi_d
-                                    * (h * chi_d * c_phi_c_psi
-                                        + y * (chi_d * s_phi * c_psi + 2.0 * psi_d_c_phi)) + r1_31)
-                                * c_psi - r1_22 - r1_27
-                                + (r1_35 - r1_32 * x_c_psi + r1_36) * s_psi) * s_phi) - f_y
-                        + m_t
-                            * (r1_2 + r1_6 + (2.0 * r1_7 + r1_10 - r1_37 + r1_38) * c_phi
-                                + ((g + z_dd + chi_d * (2.0 * y * psi_d_c_phi + chi_d_t))
-                                    * c_psi - r1_22 - r1_27 + r1_42) * s_phi),
-                    b * theta_d
-                        + (2.0 * r2_0 + r2_35 + (r2_36 + r2_43 + r2_52) * s_theta)
-                            * m_p_l,
-                    b * delta_d + (2.0 * delta_d * r1_13 + r3_0 + r3_7) * c_theta_m_p_l,
-                ],
-            )
-            .column(0)
-            .into_owned(),
-        q: nalgebra::DMatrix::from_row_slice(
-            3,
-            3,
+        c_minus_f: nalgebra::SVector::from_column_slice(
+            &[
+                m_p
+                    * (r1_2 + r1_6
+                        + (2.0 * r1_7 + r1_10 + r1_19 * s_chi + r1_21 * c_chi) * c_phi
+                        + ((g + z_dd + 2.0 * r1_28
+                            + chi_d
+                                * (h * chi_d * c_phi_c_psi
+                                    + y * (chi_d * s_phi * c_psi + 2.0 * psi_d_c_phi)) + r1_31)
+                            * c_psi - r1_22 - r1_27
+                            + (r1_35 - r1_32 * x_c_psi + r1_36) * s_psi) * s_phi) - f_y
+                    + m_t
+                        * (r1_2 + r1_6 + (2.0 * r1_7 + r1_10 - r1_37 + r1_38) * c_phi
+                            + ((g + z_dd + chi_d * (2.0 * y * psi_d_c_phi + chi_d_t))
+                                * c_psi - r1_22 - r1_27 + r1_42) * s_phi),
+                b * theta_d
+                    + (2.0 * r2_0 + r2_35 + (r2_36 + r2_43 + r2_52) * s_theta) * m_p_l,
+                b * delta_d + (2.0 * delta_d * r1_13 + r3_0 + r3_7) * c_theta_m_p_l,
+            ],
+        ),
+        q: nalgebra::SMatrix::from_row_slice(
             &[
                 chi_d * (m_p * rq1_1_3 + m_t * rq1_1_3) - m_p * rq1_1_1 - m_t * rq1_1_1,
                 m_p
@@ -1695,9 +1685,7 @@ fn jacobians_in<L: crate::trig::Lanes>(
                 (r2_43 + r2_52) * c_theta_m_p_l,
             ],
         ),
-        q_d: nalgebra::DMatrix::from_row_slice(
-            3,
-            3,
+        q_d: nalgebra::SMatrix::from_row_slice(
             &[
                 0.0,
                 2.0 * m_p * (l * (rqd1_2_1 + rqd1_2_7) + l_d * m12_7),
@@ -1725,9 +1713,7 @@ fn jacobians_in<L: crate::trig::Lanes>(
             ],
         ),
         s: [
-            nalgebra::DMatrix::from_row_slice(
-                3,
-                7,
+            nalgebra::SMatrix::from_row_slice(
                 &[
                     0.0,
                     0.0,
@@ -1791,9 +1777,7 @@ fn jacobians_in<L: crate::trig::Lanes>(
                     (2.0 * delta_d * (r1_12 - 2.0 * r1_11) + r3_0 + r3_7) * m_p_c_theta,
                 ],
             ),
-            nalgebra::DMatrix::from_row_slice(
-                3,
-                7,
+            nalgebra::SMatrix::from_row_slice(
                 &[
                     0.0,
                     0.0,
@@ -1841,9 +1825,7 @@ fn jacobians_in<L: crate::trig::Lanes>(
                     2.0 * delta_d * c_theta2_m_p_l,
                 ],
             ),
-            nalgebra::DMatrix::from_row_slice(
-                3,
-                7,
+            nalgebra::SMatrix::from_row_slice(
                 &[
                     m_p * m12_2 + m_t * m12_2,
                     m_p * m12_6 + m_t * m12_6,
@@ -1876,29 +1858,719 @@ fn jacobians_in<L: crate::trig::Lanes>(
                 ],
             ),
         ],
-        u: nalgebra::DMatrix::from_row_slice(3, 1, &[-1.0, 0.0, 0.0]),
-        m_q: vec![
-            nalgebra::DMatrix::from_row_slice(3, 3, & [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0]), nalgebra::DMatrix::from_row_slice(3, 3, & [0.0, mq2_1_2_0,
-            mq2_1_3_0, mq2_1_2_0, 0.0, 0.0, mq2_1_3_0, 0.0, - 2.0 * s_theta *
-            l2_m_p_c_theta]), nalgebra::DMatrix::from_row_slice(3, 3, & [0.0, mq2_1_3_0,
-            mq3_1_3_0, mq2_1_3_0, 0.0, 0.0, mq3_1_3_0, 0.0, 0.0])
+        u: nalgebra::SVector::from_column_slice(&[-1.0, 0.0, 0.0]),
+        m_q: [
+            nalgebra::SMatrix::zeros(),
+            nalgebra::SMatrix::from_row_slice(
+                &[
+                    0.0,
+                    mq2_1_2_0,
+                    mq2_1_3_0,
+                    mq2_1_2_0,
+                    0.0,
+                    0.0,
+                    mq2_1_3_0,
+                    0.0,
+                    -2.0 * s_theta * l2_m_p_c_theta,
+                ],
+            ),
+            nalgebra::SMatrix::from_row_slice(
+                &[0.0, mq2_1_3_0, mq3_1_3_0, mq2_1_3_0, 0.0, 0.0, mq3_1_3_0, 0.0, 0.0],
+            ),
         ],
-        m_s: vec![
-            nalgebra::DMatrix::from_row_slice(3, 3, & [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0]), nalgebra::DMatrix::from_row_slice(3, 3, & [0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0]), nalgebra::DMatrix::from_row_slice(3, 3, & [0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
-            nalgebra::DMatrix::from_row_slice(3, 3, & [0.0, ms4_1_2_0, ms4_1_3_0,
-            ms4_1_2_0, 0.0, 0.0, ms4_1_3_0, 0.0, 0.0]),
-            nalgebra::DMatrix::from_row_slice(3, 3, & [0.0, ms5_1_2_0, ms5_1_3_0,
-            ms5_1_2_0, 0.0, 0.0, ms5_1_3_0, 0.0, 0.0]),
-            nalgebra::DMatrix::from_row_slice(3, 3, & [0.0, ms6_1_2_0, ms6_1_3_0,
-            ms6_1_2_0, 0.0, 0.0, ms6_1_3_0, 0.0, 0.0]),
-            nalgebra::DMatrix::from_row_slice(3, 3, & [0.0, ms7_1_2_0, ms7_1_3_0,
-            ms7_1_2_0, 2.0 * m_p_l, 0.0, ms7_1_3_0, 0.0, 2.0 * c_theta2_m_p_l])
+        m_s: [
+            nalgebra::SMatrix::zeros(),
+            nalgebra::SMatrix::zeros(),
+            nalgebra::SMatrix::zeros(),
+            nalgebra::SMatrix::from_row_slice(
+                &[0.0, ms4_1_2_0, ms4_1_3_0, ms4_1_2_0, 0.0, 0.0, ms4_1_3_0, 0.0, 0.0],
+            ),
+            nalgebra::SMatrix::from_row_slice(
+                &[0.0, ms5_1_2_0, ms5_1_3_0, ms5_1_2_0, 0.0, 0.0, ms5_1_3_0, 0.0, 0.0],
+            ),
+            nalgebra::SMatrix::from_row_slice(
+                &[0.0, ms6_1_2_0, ms6_1_3_0, ms6_1_2_0, 0.0, 0.0, ms6_1_3_0, 0.0, 0.0],
+            ),
+            nalgebra::SMatrix::from_row_slice(
+                &[
+                    0.0,
+                    ms7_1_2_0,
+                    ms7_1_3_0,
+                    ms7_1_2_0,
+                    2.0 * m_p_l,
+                    0.0,
+                    ms7_1_3_0,
+                    0.0,
+                    2.0 * c_theta2_m_p_l,
+                ],
+            ),
         ],
     }
+}
+/// The linearization about the state (q, q') with the prescribed motions and inputs as given, in the model's dimensions and without the heap: q'' and its derivatives, the lower rows of A, B and E (see [`crate::StaticLinearization`]). The derivatives are those of [`jacobians_static`], computed here in the same function: q'' solves M q'' = f - c, then d q''/dz = -M^-1 (d(c - f)/dz + (dM/dz) q'') for every variable z, the mass terms written out where dM/dz is not zero.
+///
+/// Errors: [`EomError::NonFinite`] naming the first input that is NaN or infinite, [`EomError::Overflow`] when M, a right-hand side or a solution is not finite for finite inputs, [`EomError::SingularMassMatrix`] when M is not positive definite (theta = +-90 deg, the load level with the trolley, or a non-positive mass or length).
+pub fn linearization_static(
+    p: &Params,
+    q: &Vector3<f64>,
+    q_d: &Vector3<f64>,
+    s: &Prescribed,
+    u: &Inputs,
+) -> Result<crate::StaticLinearization<3, 7, 1>, EomError> {
+    crate::common::check_finite(
+        &[
+            "m_t",
+            "m_p",
+            "h",
+            "x",
+            "g",
+            "b",
+            "y",
+            "y_d",
+            "theta",
+            "theta_d",
+            "delta",
+            "delta_d",
+            "x_s",
+            "x_s_d",
+            "x_s_dd",
+            "y_s",
+            "y_s_d",
+            "y_s_dd",
+            "z",
+            "z_d",
+            "z_dd",
+            "phi",
+            "phi_d",
+            "phi_dd",
+            "psi",
+            "psi_d",
+            "psi_dd",
+            "chi",
+            "chi_d",
+            "chi_dd",
+            "l",
+            "l_d",
+            "l_dd",
+            "f_y",
+        ],
+        [
+            p.m_t,
+            p.m_p,
+            p.h,
+            p.x,
+            p.g,
+            p.b,
+            q[0],
+            q_d[0],
+            q[1],
+            q_d[1],
+            q[2],
+            q_d[2],
+            s.x_s,
+            s.x_s_d,
+            s.x_s_dd,
+            s.y_s,
+            s.y_s_d,
+            s.y_s_dd,
+            s.z,
+            s.z_d,
+            s.z_dd,
+            s.phi,
+            s.phi_d,
+            s.phi_dd,
+            s.psi,
+            s.psi_d,
+            s.psi_dd,
+            s.chi,
+            s.chi_d,
+            s.chi_dd,
+            s.l,
+            s.l_d,
+            s.l_dd,
+            u.f_y,
+        ],
+    )?;
+    #[cfg(target_arch = "x86_64")]
+    if let Some(lanes) = crate::trig::Avx2::detect() {
+        return unsafe { linearization_static_avx2(lanes, p, q, q_d, s, u) };
+    }
+    linearization_static_in(crate::trig::Baseline, p, q, q_d, s, u)
+}
+/// [`linearization_static`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn linearization_static_avx2(
+    lanes: crate::trig::Avx2,
+    p: &Params,
+    q: &Vector3<f64>,
+    q_d: &Vector3<f64>,
+    s: &Prescribed,
+    u: &Inputs,
+) -> Result<crate::StaticLinearization<3, 7, 1>, EomError> {
+    linearization_static_in(lanes, p, q, q_d, s, u)
+}
+#[inline(always)]
+fn linearization_static_in<L: crate::trig::Lanes>(
+    lanes: L,
+    p: &Params,
+    q: &Vector3<f64>,
+    q_d: &Vector3<f64>,
+    s: &Prescribed,
+    u: &Inputs,
+) -> Result<crate::StaticLinearization<3, 7, 1>, EomError> {
+    let b = p.b;
+    let g = p.g;
+    let h = p.h;
+    let m_p = p.m_p;
+    let m_t = p.m_t;
+    let x = p.x;
+    let delta = q[2];
+    let delta_d = q_d[2];
+    let theta = q[1];
+    let theta_d = q_d[1];
+    let y = q[0];
+    let y_d = q_d[0];
+    let chi = s.chi;
+    let chi_d = s.chi_d;
+    let chi_dd = s.chi_dd;
+    let l = s.l;
+    let l_d = s.l_d;
+    let l_dd = s.l_dd;
+    let phi = s.phi;
+    let phi_d = s.phi_d;
+    let phi_dd = s.phi_dd;
+    let psi = s.psi;
+    let psi_d = s.psi_d;
+    let psi_dd = s.psi_dd;
+    let x_s_dd = s.x_s_dd;
+    let y_s_dd = s.y_s_dd;
+    let z_dd = s.z_dd;
+    let f_y = u.f_y;
+    let (
+        [s_chi,
+        s_delta,
+        s_phi,
+        s_psi,
+        s_theta,
+        ],
+        [c_chi,
+        c_delta,
+        c_phi,
+        c_psi,
+        c_theta,
+        ],
+    ) = lanes.sin_cos_n([chi, delta, phi, psi, theta]);
+    let m11_0 = m_p + m_t;
+    let s_chi_c_phi = s_chi * c_phi;
+    let m12_0 = s_chi_c_phi;
+    let s_phi_s_psi = s_phi * s_psi;
+    let m12_1 = c_chi * s_phi_s_psi;
+    let m12_2 = m12_1 - m12_0;
+    let c_delta_c_psi = c_delta * c_psi;
+    let m12_3 = m12_2 * s_delta + s_phi * c_delta_c_psi;
+    let m12_4 = s_chi * s_phi_s_psi;
+    let c_chi_c_phi = c_chi * c_phi;
+    let m12_5 = c_chi_c_phi;
+    let m12_6 = m12_4 + m12_5;
+    let m12_7 = m12_3 * s_theta + m12_6 * c_theta;
+    let m_p_l = m_p * l;
+    let m12_8 = m12_7 * m_p_l;
+    let s_delta_c_psi = s_delta * c_psi;
+    let m13_0 = s_delta_c_psi;
+    let c_delta_c_chi = c_delta * c_chi;
+    let m13_1 = s_psi * c_delta_c_chi;
+    let m13_2 = m13_0 - m13_1;
+    let m13_3 = c_delta * s_chi_c_phi;
+    let m13_4 = m13_2 * s_phi + m13_3;
+    let c_theta_m_p_l = c_theta * m_p_l;
+    let m13_5 = m13_4 * c_theta_m_p_l;
+    let m22_0 = l.powi(2);
+    let m_p_l2 = m_p * m22_0;
+    let m33_0 = c_theta.powi(2);
+    let r1_0 = chi_dd * s_psi;
+    let r1_1 = r1_0 - phi_dd;
+    let r1_2 = h * r1_1;
+    let r1_3 = phi_d * s_psi;
+    let r1_4 = 2.0 * r1_3 - chi_d;
+    let r1_5 = phi_d.powi(2);
+    let r1_6 = y * (chi_d * r1_4 - r1_5);
+    let h_c_phi = h * c_phi;
+    let psi_d_c_psi = psi_d * c_psi;
+    let chi_d_psi_d_c_psi = chi_d * psi_d_c_psi;
+    let r1_7 = h_c_phi * chi_d_psi_d_c_psi;
+    let psi_d_s_psi = psi_d * s_psi;
+    let r1_8 = chi_d * psi_d_s_psi;
+    let r1_9 = chi_dd * c_psi;
+    let r1_10 = x * (r1_9 - 2.0 * r1_8);
+    let theta_d_s_theta = theta_d * s_theta;
+    let r1_11 = l * theta_d_s_theta;
+    let l_d_c_theta = l_d * c_theta;
+    let r1_12 = l_d_c_theta;
+    let r1_13 = r1_12 - r1_11;
+    let r1_14 = l_d * theta_d_s_theta;
+    let r1_15 = delta_d.powi(2);
+    let r1_16 = theta_d.powi(2);
+    let r1_17 = l_dd + l * (-r1_15 - r1_16);
+    let r1_18 = r1_17 * c_theta - 2.0 * r1_14;
+    let delta_d_c_delta = delta_d * c_delta;
+    let r1_19 = 2.0 * r1_13 * delta_d_c_delta - x_s_dd + r1_18 * s_delta;
+    let r1_20 = l_dd * s_theta;
+    let r1_21 = y_s_dd + theta_d * (2.0 * r1_12 - r1_11) + r1_20;
+    let r1_22 = x * psi_dd;
+    let r1_23 = psi_d.powi(2);
+    let r1_24 = h_c_phi;
+    let r1_25 = y * s_phi;
+    let r1_26 = r1_24 + r1_25;
+    let r1_27 = r1_23 * r1_26;
+    let delta_d_s_delta = delta_d * s_delta;
+    let r1_28 = r1_13 * delta_d_s_delta;
+    let r1_29 = l * (r1_15 + r1_16) - l_dd;
+    let r1_30 = 2.0 * r1_14 + r1_29 * c_theta;
+    let r1_31 = r1_30 * c_delta;
+    let r1_32 = chi_d.powi(2);
+    let r1_33 = r1_11 - r1_12;
+    let r1_34 = x_s_dd + 2.0 * r1_33 * delta_d_c_delta + r1_30 * s_delta;
+    let r1_35 = r1_34 * c_chi;
+    let r1_36 = r1_21 * s_chi;
+    let r1_37 = x_s_dd * s_chi;
+    let r1_38 = y_s_dd * c_chi;
+    let r1_39 = x * s_psi;
+    let r1_40 = r1_26 * c_psi - r1_39;
+    let r1_41 = x_s_dd * c_chi + y_s_dd * s_chi;
+    let r1_42 = r1_41 * s_psi;
+    let c_phi_c_psi = c_phi * c_psi;
+    let psi_d_c_phi = psi_d * c_phi;
+    let x_c_psi = x * c_psi;
+    let chi_d_t = chi_d * r1_40;
+    let theta_d_l_d = theta_d * l_d;
+    let r2_0 = theta_d_l_d;
+    let r2_1 = chi_dd * x_c_psi;
+    let r2_2 = x * psi_d_s_psi;
+    let r2_3 = h * psi_d_c_psi;
+    let r2_4 = chi_d - 2.0 * r1_3;
+    let r2_5 = y * psi_d_c_psi;
+    let r2_6 = y_d * s_psi;
+    let r2_7 = h * r2_4 + 2.0 * r2_5 + 2.0 * r2_6;
+    let r2_8 = y * r1_5;
+    let r2_9 = y * r1_1;
+    let r2_10 = h * phi_d;
+    let r2_11 = phi_d * (r2_10 - 2.0 * y_d);
+    let r2_12 = r2_1
+        + chi_d * ((2.0 * r2_3 + y * r1_4) * c_phi - 2.0 * r2_2 + r2_7 * s_phi)
+        + (r1_2 - r2_8) * c_phi + (r2_9 + r2_11) * s_phi;
+    let r2_13 = r2_12 * c_chi;
+    let r2_14 = y_d * c_phi;
+    let r2_15 = phi_d * r1_26;
+    let r2_16 = 2.0 * (r2_15 - r2_14);
+    let r2_17 = h * s_phi;
+    let y_c_phi = y * c_phi;
+    let r2_18 = y_c_phi;
+    let r2_19 = r2_17 - r2_18;
+    let r2_20 = x * r1_32;
+    let r2_21 = x * psi_d;
+    let r2_22 = y_d * s_phi;
+    let r2_23 = psi_d * (2.0 * r2_22 - r2_21 + phi_d * (2.0 * (r2_18 - r2_17)));
+    let r2_24 = psi_dd * r1_26;
+    let r2_25 = r2_23 - r2_20 + r2_24;
+    let r2_26 = h * phi_dd;
+    let r2_27 = r1_32 + r1_5 + r1_23;
+    let r2_28 = (r2_26 + y * r2_27) * s_phi;
+    let r2_29 = -r1_32 - r1_5 - r1_23;
+    let r2_30 = y * phi_dd;
+    let r2_31 = y_d * phi_d;
+    let r2_32 = (h * r2_29 + r2_30 + 2.0 * r2_31) * c_phi - r1_22 - r2_28;
+    let r2_33 = chi_d * r2_16 + chi_dd * r2_19 + r2_25 * c_psi + r2_32 * s_psi;
+    let r2_34 = r2_33 * s_chi;
+    let r2_35 = (y_s_dd + r2_13 + r2_34) * c_theta;
+    let l_c_theta = l * c_theta;
+    let r2_36 = r1_15 * l_c_theta;
+    let r2_37 = r1_5 + r1_23;
+    let r2_38 = r2_26 + y * r2_37;
+    let r2_39 = r2_38 * s_phi;
+    let r2_40 = psi_d * (r2_21 - 2.0 * r2_22 + phi_d * (2.0 * (r2_17 - r2_18)));
+    let r2_41 = r2_40 - r2_24;
+    let r2_42 = g + z_dd
+        + ((h * (-r1_5 - r1_23) + r2_30 + 2.0 * r2_31) * c_phi - r1_22 - r2_39) * c_psi
+        + r2_41 * s_psi;
+    let r2_43 = r2_42 * c_delta;
+    let r2_44 = h * r1_4 - 2.0 * r2_5 - 2.0 * r2_6;
+    let r2_45 = phi_dd - r1_0;
+    let r2_46 = y * r2_45;
+    let r2_47 = phi_d * (2.0 * y_d - r2_10);
+    let r2_48 = chi_d * (2.0 * r2_2 + (y * r2_4 - 2.0 * r2_3) * c_phi + r2_44 * s_phi)
+        - r2_1 + (h * r2_45 + r2_8) * c_phi + (r2_46 + r2_47) * s_phi;
+    let r2_49 = r2_48 * s_chi;
+    let r2_50 = r2_33 * c_chi;
+    let r2_51 = x_s_dd + r2_49 + r2_50;
+    let r2_52 = r2_51 * s_delta;
+    let r3_0 = r2_42 * s_delta;
+    let r3_1 = -r1_24 - r1_25;
+    let r3_2 = phi_d * r3_1;
+    let r3_3 = r2_18 - r2_17;
+    let r3_4 = r2_20 + r2_40 + psi_dd * r3_1;
+    let r3_5 = r1_22 + r2_28 + (h * r2_27 - r2_30 - 2.0 * r2_31) * c_phi;
+    let r3_6 = chi_d * (2.0 * (r2_14 + r3_2)) + chi_dd * r3_3 + r3_4 * c_psi
+        + r3_5 * s_psi;
+    let r3_7 = (r2_12 * s_chi - x_s_dd + r3_6 * c_chi) * c_delta;
+    let rq1_1_0 = s_phi.powi(2);
+    let rq1_1_1 = r1_5 + r1_23 * rq1_1_0;
+    let rq1_1_2 = c_psi.powi(2);
+    let s_phi_psi_d_c_psi = s_phi * psi_d_c_psi;
+    let rq1_1_3 = chi_d * (rq1_1_0 * rq1_1_2 - 1.0) + 2.0 * r1_3
+        + 2.0 * c_phi * s_phi_psi_d_c_psi;
+    let rq1_2_0 = theta_d * l_c_theta;
+    let rq1_2_1 = l_d * s_theta;
+    let s_delta_c_chi = s_delta * c_chi;
+    let rq1_2_2 = s_psi * s_delta_c_chi + c_delta_c_psi;
+    let rq1_2_3 = l_d * rq1_2_2;
+    let s_chi_s_psi = s_chi * s_psi;
+    let rq1_3_0 = r1_33 * delta_d_s_delta;
+    let rq1_3_1 = r1_18 * c_delta;
+    let rq1_3_2 = m13_1 - m13_0;
+    let delta_d_l = delta_d * l;
+    let rq2_1_0 = s_phi_psi_d_c_psi;
+    let rq2_1_1 = phi_d * psi_d_c_psi;
+    let rq2_1_2 = phi_dd * s_psi;
+    let rq2_1_3 = 2.0 * rq2_1_1 - chi_dd + rq2_1_2;
+    let rq2_1_4 = chi_d * phi_d;
+    let rq2_1_5 = psi_dd * c_psi;
+    let rq2_1_6 = 2.0 * rq2_1_4 + rq2_1_5 + r2_29 * s_psi;
+    let rq2_1_7 = r1_32 * s_chi;
+    let rq2_1_8 = c_chi * psi_d_c_psi;
+    let rq2_1_9 = chi_d * s_psi;
+    let rq2_1_10 = chi_d_psi_d_c_psi;
+    let rq2_1_11 = phi_dd - 2.0 * rq2_1_10 - r1_0;
+    let rq2_1_12 = (phi_dd * c_psi - 2.0 * phi_d * psi_d_s_psi) * c_phi
+        + (-psi_dd * s_psi - r2_37 * c_psi) * s_phi;
+    let rq2_2_0 = r2_48 * c_chi;
+    let rq2_2_1 = r3_6 * s_chi;
+    let rq2_2_2 = 2.0 * r2_36 + r2_43 + r2_52;
+    let rq2_3_0 = h * r2_37 - r2_30 - 2.0 * r2_31;
+    let rq2_3_1 = r1_22 + r2_39 + rq2_3_0 * c_phi;
+    let rq2_3_2 = (rq2_3_1 * c_psi - g - z_dd + (r2_23 + r2_24) * s_psi) * s_delta;
+    let rq2_3_3 = r2_51 * c_delta;
+    let s_theta_m_p_l = s_theta * m_p_l;
+    let rq3_1_0 = 2.0 * rq2_1_10 - phi_dd + r1_0;
+    let rq3_1_1 = r2_27 * s_psi - 2.0 * rq2_1_4 - rq2_1_5;
+    let delta_d_c_theta = delta_d * c_theta;
+    let rqd1_2_0 = rq1_3_2 * s_phi - m13_3;
+    let delta_d_s_theta = delta_d * s_theta;
+    let rqd1_2_1 = rqd1_2_0 * delta_d_s_theta;
+    let s_delta_c_theta = s_delta * c_theta;
+    let rqd1_2_2 = c_chi * s_delta_c_theta;
+    let rqd1_2_3 = s_theta * s_chi;
+    let c_delta_c_theta = c_delta * c_theta;
+    let rqd1_2_4 = c_psi * c_delta_c_theta;
+    let rqd1_2_5 = (s_chi * s_delta_c_theta + s_theta * c_chi) * c_phi;
+    let rqd1_2_6 = ((rqd1_2_2 - rqd1_2_3) * s_psi + rqd1_2_4) * s_phi - rqd1_2_5;
+    let rqd1_2_7 = theta_d * rqd1_2_6;
+    let rqd2_1_0 = rq2_1_9 - phi_d;
+    let rqd2_1_1 = r1_3 - chi_d;
+    let rqd2_1_2 = phi_d * c_phi_c_psi - s_phi * psi_d_s_psi;
+    let rqd2_1_3 = phi_d - rq2_1_9;
+    let s_phi_c_chi = s_phi * c_chi;
+    let m_p_c_theta = m_p * c_theta;
+    let l2_m_p_c_theta = m22_0 * m_p_c_theta;
+    let rqd2_3_0 = delta_d_s_theta * l2_m_p_c_theta;
+    let rqd3_1_0 = chi_d - r1_3;
+    let rs1_4_0 = h * (r1_23 - r1_32 * rq1_1_2);
+    let y_chi_d = y * chi_d;
+    let rs1_4_1 = psi_d_c_psi * y_chi_d;
+    let rs1_4_2 = chi_d
+        * (chi_d * ((2.0 * (r1_24 + r1_25)) * c_psi - r1_39) + 4.0 * psi_d * r3_3);
+    let rs1_4_3 = x * (2.0 * r1_8 - r1_9);
+    let rs1_4_4 = theta_d * (r1_11 - 2.0 * r1_12) - y_s_dd - r1_20;
+    let rs1_5_0 = x_c_psi;
+    let rs1_5_1 = r1_26 * s_psi;
+    let rs1_5_2 = rs1_5_0 + rs1_5_1;
+    let t_c_psi = m11_0 * c_psi;
+    let y_phi_d = y * phi_d;
+    let h_t = h * m11_0;
+    let s_psi_c_phi = s_psi * c_phi;
+    let x_t = x * m11_0;
+    let rs1_6_0 = -m12_4 - m12_5;
+    let t_c_theta = m12_3 * c_theta;
+    let rs2_4_0 = chi_dd - 2.0 * rq2_1_1 - rq2_1_2;
+    let rs2_4_1 = y_d * psi_d_c_psi;
+    let rs2_4_2 = (h * rs2_4_0 + y * rq2_1_6 + 2.0 * rs2_4_1) * c_phi
+        + (h * rq3_1_1 + y * rs2_4_0 + 2.0 * y_d * rqd3_1_0) * s_phi;
+    let rs2_4_3 = (h * rq2_1_11 + y * (chi_d * r2_4 + r1_5)) * s_phi
+        + (r2_9 + chi_d * r2_7 + r2_11) * c_phi;
+    let rs2_4_4 = (psi_d * r2_16 + psi_dd * r2_19) * s_psi
+        + (rq2_3_0 * s_phi - r2_38 * c_phi) * c_psi;
+    let rs2_5_0 = r1_26 * psi_d_s_psi;
+    let rs2_5_1 = (r2_22 - r2_21 + phi_d * r3_3) * c_psi;
+    let rs2_5_2 = chi_d * (2.0 * (rs2_5_1 - rs2_5_0)) + chi_dd * r1_40;
+    let rs2_5_3 = r3_4 * s_psi + r2_32 * c_psi;
+    let rs2_5_4 = rq2_3_1 * s_psi + r2_41 * c_psi;
+    let rs2_5_5 = r2_21 - r2_22 + phi_d * r2_19;
+    let rs2_5_6 = rs2_5_5 * c_psi;
+    let rs2_5_7 = r1_39 + r3_1 * c_psi;
+    let s_delta_s_theta = s_delta * s_theta;
+    let m_p_l_c_delta_c_theta = m_p_l * c_delta_c_theta;
+    let y_t = y * m11_0;
+    let rsd1_5_0 = chi_d * ((c_phi * h_t + s_phi * y_t) * c_psi - s_psi * x_t);
+    let psi_d_h_t = psi_d * h_t;
+    let rsd2_4_0 = rqd2_1_0 * y_c_phi + (h * rqd2_1_3 - y_d) * s_phi;
+    let rsd2_4_1 = y * rqd3_1_0 - r2_3;
+    let rsd2_4_2 = h * rqd3_1_0 + r2_5 + r2_6;
+    let rsd2_4_3 = rsd2_4_1 * s_phi + rsd2_4_2 * c_phi;
+    let rsd2_4_4 = (h * psi_d_s_psi - c_psi * y_phi_d) * s_phi
+        + ((y_d - r2_10) * c_psi - y * psi_d_s_psi) * c_phi;
+    let rsd2_5_0 = rs2_5_1 - rs2_5_0;
+    let rsd2_5_1 = rs2_5_5 * s_psi - r1_26 * psi_d_c_psi;
+    let rsd2_6_0 = r2_3 + y * rqd2_1_1;
+    let rsd2_6_1 = rsd2_6_0 * c_phi - r2_2 + rsd2_4_2 * s_phi;
+    let rsd2_6_2 = -rs1_5_0 - rs1_5_1;
+    let rsd2_6_3 = chi_d * rsd2_6_2 - r2_14 + r2_15;
+    let rsd2_6_4 = h * rqd2_1_1 - r2_5 - r2_6;
+    let c_theta2_m_p_l = m33_0 * m_p_l;
+    let rsdd2_4_0 = s_chi * s_psi_c_phi - s_phi_c_chi;
+    let rsdd2_4_1 = s_chi * s_phi;
+    let rsdd2_4_2 = c_chi * s_psi_c_phi;
+    let rsdd2_4_3 = rsdd2_4_1 + rsdd2_4_2;
+    let rsdd2_4_4 = y * rsdd2_4_3;
+    let s_chi_c_theta = s_chi * c_theta;
+    let mq2_1_2_0 = rqd1_2_6 * m_p_l;
+    let mq2_1_3_0 = rqd1_2_0 * s_theta_m_p_l;
+    let mq3_1_3_0 = m_p_l * t_c_theta;
+    let ms4_1_2_0 = ((rsdd2_4_3 * s_delta + c_delta * c_phi_c_psi) * s_theta
+        + rsdd2_4_0 * c_theta) * m_p_l;
+    let ms4_1_3_0 = ((-rsdd2_4_1 - rsdd2_4_2) * c_delta + s_delta * c_phi_c_psi)
+        * c_theta_m_p_l;
+    let ms5_1_2_0 = ((c_psi * s_delta_c_chi - s_psi * c_delta) * s_theta
+        + c_psi * s_chi_c_theta) * s_phi * m_p_l;
+    let ms5_1_3_0 = -(s_delta * s_psi + c_chi * c_delta_c_psi) * s_phi * c_theta_m_p_l;
+    let ms6_1_2_0 = (m12_2 * c_theta - m12_6 * s_delta_s_theta) * m_p_l;
+    let ms6_1_3_0 = m12_6 * m_p_l_c_delta_c_theta;
+    let ms7_1_2_0 = m_p * m12_7;
+    let ms7_1_3_0 = m13_4 * m_p_c_theta;
+    let (factor, q_dd) = crate::common::accelerations_static(
+        nalgebra::SMatrix::from_row_slice(
+            &[m11_0, m12_8, m13_5, m12_8, m_p_l2, 0.0, m13_5, 0.0, m33_0 * m_p_l2],
+        ),
+        nalgebra::SVector::from_column_slice(
+            &[
+                m_p
+                    * (r1_2 + r1_6
+                        + (2.0 * r1_7 + r1_10 + r1_19 * s_chi + r1_21 * c_chi) * c_phi
+                        + ((g + z_dd + 2.0 * r1_28
+                            + chi_d
+                                * (h * chi_d * c_phi_c_psi
+                                    + y * (chi_d * s_phi * c_psi + 2.0 * psi_d_c_phi)) + r1_31)
+                            * c_psi - r1_22 - r1_27
+                            + (r1_35 - r1_32 * x_c_psi + r1_36) * s_psi) * s_phi) - f_y
+                    + m_t
+                        * (r1_2 + r1_6 + (2.0 * r1_7 + r1_10 - r1_37 + r1_38) * c_phi
+                            + ((g + z_dd + chi_d * (2.0 * y * psi_d_c_phi + chi_d_t))
+                                * c_psi - r1_22 - r1_27 + r1_42) * s_phi),
+                b * theta_d
+                    + (2.0 * r2_0 + r2_35 + (r2_36 + r2_43 + r2_52) * s_theta) * m_p_l,
+                b * delta_d + (2.0 * delta_d * r1_13 + r3_0 + r3_7) * c_theta_m_p_l,
+            ],
+        ),
+        MODEL,
+        SINGULAR,
+    )?;
+    let dr: nalgebra::SMatrix<f64, 3, 28> = nalgebra::SMatrix::from_column_slice(
+        &[
+            chi_d * (m_p * rq1_1_3 + m_t * rq1_1_3) - m_p * rq1_1_1 - m_t * rq1_1_1,
+            (((chi_d * (2.0 * rq2_1_0 + r1_4 * c_phi) - r1_5 * c_phi + r1_1 * s_phi)
+                * c_chi + (rq2_1_3 * c_phi + rq2_1_6 * s_phi) * s_chi) * c_theta
+                + (((rq2_1_7 + phi_d * (2.0 * rq2_1_8 + (phi_d - 2.0 * rq2_1_9) * s_chi)
+                    + (rq2_1_2 - chi_dd) * c_chi) * c_phi
+                    + (rq2_1_11 * s_chi + rq2_1_6 * c_chi) * s_phi) * s_delta
+                    + rq2_1_12 * c_delta) * s_theta) * m_p_l,
+            (((phi_d * ((2.0 * rq2_1_9 - phi_d) * s_chi - 2.0 * rq2_1_8) - rq2_1_7
+                + (chi_dd - rq2_1_2) * c_chi) * c_phi
+                + (rq3_1_0 * s_chi + rq3_1_1 * c_chi) * s_phi) * c_delta
+                + rq2_1_12 * s_delta) * c_theta_m_p_l,
+            m_p
+                * ((((r1_29 * s_theta - 2.0 * c_theta * theta_d_l_d) * s_delta
+                    - 2.0 * (rq1_2_0 + rq1_2_1) * delta_d_c_delta) * s_chi
+                    + (theta_d * (-rq1_2_0 - 2.0 * rq1_2_1) + l_dd * c_theta) * c_chi)
+                    * c_phi
+                    + ((theta_d
+                        * (l
+                            * (delta_d * (2.0 * (m13_1 - m13_0)) - theta_d * s_chi_s_psi)
+                            + 2.0 * rq1_2_3) + l_dd * s_chi_s_psi) * c_theta
+                        + ((r1_17 * c_delta - 2.0 * l_d * delta_d_s_delta) * c_psi
+                            + ((2.0 * l_d * delta_d_c_delta + r1_17 * s_delta) * c_chi
+                                - 2.0 * s_chi * theta_d_l_d) * s_psi) * s_theta) * s_phi)
+                + mq2_1_2_0 * q_dd[1] + mq2_1_3_0 * q_dd[2],
+            ((rq2_2_0 - y_s_dd + rq2_2_1) * s_theta - r1_15 * l + rq2_2_2 * c_theta)
+                * m_p_l + mq2_1_2_0 * q_dd[0],
+            (2.0 * theta_d * (1.0 - 2.0 * m33_0) * delta_d_l
+                + (rq2_3_2 - 4.0 * l_d * delta_d_c_theta + rq2_3_3) * s_theta) * m_p_l
+                + mq2_1_3_0 * q_dd[0] + -2.0 * s_theta * l2_m_p_c_theta * q_dd[2],
+            m_p
+                * ((2.0 * rq1_3_0 + rq1_3_1) * s_chi_c_phi
+                    + (2.0 * (l_d * rq1_3_2 - rq1_2_2 * delta_d_l) * theta_d_s_theta
+                        + (delta_d * (rq1_3_2 * delta_d_l + 2.0 * rq1_2_3)
+                            + r1_16 * l * rq1_3_2 + l_dd * m13_2) * c_theta) * s_phi)
+                + mq2_1_3_0 * q_dd[1] + mq3_1_3_0 * q_dd[2],
+            (rq2_3_2 + rq2_3_3) * s_theta_m_p_l + mq2_1_3_0 * q_dd[0],
+            (r2_43 + r2_52) * c_theta_m_p_l + mq3_1_3_0 * q_dd[0],
+            0.0,
+            2.0
+                * ((rqd2_1_0 * s_phi_c_chi + (rq2_1_0 + rqd2_1_1 * c_phi) * s_chi)
+                    * c_theta
+                    + (rqd2_1_2 * c_delta
+                        + (rqd2_1_1 * c_chi_c_phi + (rq2_1_8 + rqd2_1_3 * s_chi) * s_phi)
+                            * s_delta) * s_theta) * m_p_l,
+            2.0
+                * (rqd2_1_2 * s_delta
+                    + (rqd3_1_0 * c_chi_c_phi + (rqd2_1_0 * s_chi - rq2_1_8) * s_phi)
+                        * c_delta) * c_theta_m_p_l,
+            2.0 * m_p * (l * (rqd1_2_1 + rqd1_2_7) + l_d * m12_7),
+            b + 2.0 * l_d * m_p_l,
+            -2.0 * rqd2_3_0,
+            2.0 * m_p
+                * (l
+                    * ((rq1_2_2 * delta_d_c_theta + rq1_3_2 * theta_d_s_theta) * s_phi
+                        - (s_delta * delta_d_c_theta + c_delta * theta_d_s_theta)
+                            * s_chi_c_phi) + m13_4 * l_d_c_theta),
+            2.0 * rqd2_3_0,
+            b + 2.0 * r1_13 * c_theta_m_p_l,
+            -1.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            m_p
+                * (rs1_4_0 - 2.0 * rs1_4_1
+                    + ((g + z_dd + 2.0 * r1_28 + rs1_4_2 + r1_31) * c_psi - r1_22
+                        - 2.0 * r1_27 + (r1_35 + r1_36) * s_psi) * c_phi
+                    + (rs1_4_3 + r1_34 * s_chi + rs1_4_4 * c_chi) * s_phi)
+                + m_t
+                    * (rs1_4_0 - 2.0 * rs1_4_1
+                        + ((g + z_dd + rs1_4_2) * c_psi - r1_22 - 2.0 * r1_27 + r1_42)
+                            * c_phi + (rs1_4_3 + r1_37 - r1_38) * s_phi)
+                + ms4_1_2_0 * q_dd[1] + ms4_1_3_0 * q_dd[2],
+            ((rs2_4_2 * s_chi + rs2_4_3 * c_chi) * c_theta
+                + (rs2_4_4 * c_delta
+                    + (rs2_4_2 * c_chi
+                        + ((h * rq3_1_0 + r1_6) * s_phi
+                            + (r2_46 + chi_d * r2_44 + r2_47) * c_phi) * s_chi)
+                        * s_delta) * s_theta) * m_p_l + ms4_1_2_0 * q_dd[0],
+            (rs2_4_4 * s_delta
+                + (((h * rq2_1_3 + y * rq3_1_1 - 2.0 * rs2_4_1) * c_phi
+                    + (h * rq2_1_6 + y * rq2_1_3 + 2.0 * y_d * rqd2_1_1) * s_phi) * c_chi
+                    + rs2_4_3 * s_chi) * c_delta) * c_theta_m_p_l + ms4_1_3_0 * q_dd[0],
+            chi_d
+                * (2.0
+                    * (t_c_psi * y_phi_d
+                        - (h_t * s_psi_c_phi + c_psi * x_t) * psi_d_c_phi))
+                + chi_dd * (c_psi * h_t - x_t * s_psi_c_phi)
+                + (m_p
+                    * (r2_20
+                        + (2.0 * rq1_3_0 - g - z_dd - 2.0 * psi_d_c_phi * y_chi_d
+                            + rq1_3_1) * s_psi
+                        + (r1_35 - 2.0 * r1_32 * rs1_5_2 + r1_36) * c_psi)
+                    + m_t
+                        * (chi_d
+                            * (chi_d * (x + (2.0 * (-rs1_5_0 - rs1_5_1)) * c_psi)
+                                - 2.0 * psi_d_s_psi * y_c_phi) + (-g - z_dd) * s_psi
+                            + r1_41 * c_psi)) * s_phi + ms5_1_2_0 * q_dd[1]
+                + ms5_1_3_0 * q_dd[2],
+            ((rs2_5_2 * c_chi + rs2_5_3 * s_chi) * c_theta
+                + (rs2_5_4 * c_delta
+                    + ((chi_d * (2.0 * (rs2_5_0 + rs2_5_6)) + chi_dd * rs2_5_7) * s_chi
+                        + rs2_5_3 * c_chi) * s_delta) * s_theta) * m_p_l
+                + ms5_1_2_0 * q_dd[0],
+            (rs2_5_4 * s_delta
+                + (rs2_5_2 * s_chi + (r2_25 * s_psi + r3_5 * c_psi) * c_chi) * c_delta)
+                * c_theta_m_p_l + ms5_1_3_0 * q_dd[0],
+            m_p
+                * ((r1_19 * s_phi_s_psi + rs1_4_4 * c_phi) * s_chi
+                    + (r1_19 * c_phi + r1_21 * s_phi_s_psi) * c_chi)
+                + m_t * (x_s_dd * rs1_6_0 + y_s_dd * m12_2) + ms6_1_2_0 * q_dd[1]
+                + ms6_1_3_0 * q_dd[2],
+            ((r2_49 + r2_50) * c_theta + (rq2_2_0 + rq2_2_1) * s_delta_s_theta) * m_p_l
+                + ms6_1_2_0 * q_dd[0],
+            (r2_13 + r2_34) * m_p_l_c_delta_c_theta + ms6_1_3_0 * q_dd[0],
+            m_p * (r1_15 * t_c_theta + theta_d * (2.0 * rqd1_2_1 + rqd1_2_7))
+                + ms7_1_2_0 * q_dd[1] + ms7_1_3_0 * q_dd[2],
+            m_p * (2.0 * r2_0 + r2_35 + rq2_2_2 * s_theta) + ms7_1_2_0 * q_dd[0]
+                + 2.0 * m_p_l * q_dd[1],
+            (2.0 * delta_d * (r1_12 - 2.0 * r1_11) + r3_0 + r3_7) * m_p_c_theta
+                + ms7_1_3_0 * q_dd[0] + 2.0 * c_theta2_m_p_l * q_dd[2],
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            2.0 * y * (m_p * rqd2_1_0 + m_t * rqd2_1_0),
+            2.0
+                * ((rsd2_4_0 * c_chi + rsd2_4_3 * s_chi) * c_theta
+                    + (rsd2_4_4 * c_delta
+                        + ((rqd2_1_3 * y_c_phi + (y_d + h * rqd2_1_0) * s_phi) * s_chi
+                            + rsd2_4_3 * c_chi) * s_delta) * s_theta) * m_p_l,
+            2.0
+                * (rsd2_4_4 * s_delta
+                    + (rsd2_4_0 * s_chi + (rsd2_6_0 * s_phi + rsd2_6_4 * c_phi) * c_chi)
+                        * c_delta) * c_theta_m_p_l,
+            2.0 * ((rsd1_5_0 - s_phi * psi_d_h_t) * c_phi - psi_d * rq1_1_0 * y_t),
+            2.0
+                * ((c_chi * chi_d_t + rsd2_5_0 * s_chi) * c_theta
+                    + ((chi_d * rs2_5_7 * s_chi + rsd2_5_0 * c_chi) * s_delta
+                        + rsd2_5_1 * c_delta) * s_theta) * m_p_l,
+            2.0
+                * ((s_chi * chi_d_t + (rs2_5_0 + rs2_5_6) * c_chi) * c_delta
+                    + rsd2_5_1 * s_delta) * c_theta_m_p_l,
+            2.0
+                * (y * (m_p * rqd2_1_1 + m_t * rqd2_1_1) - c_phi * psi_d_s_psi * x_t
+                    + (c_phi.powi(2) * psi_d_h_t
+                        + (psi_d_c_phi * y_t + rsd1_5_0) * s_phi) * c_psi),
+            2.0
+                * ((rsd2_6_1 * c_chi + rsd2_6_3 * s_chi) * c_theta
+                    + ((r2_2 + rsd2_4_1 * c_phi + rsd2_6_4 * s_phi) * s_chi
+                        + rsd2_6_3 * c_chi) * s_delta_s_theta) * m_p_l,
+            2.0 * (rsd2_6_1 * s_chi + (r2_14 + chi_d * rs1_5_2 + r3_2) * c_chi)
+                * m_p_l_c_delta_c_theta,
+            2.0 * m_p * (m13_4 * delta_d_c_theta + theta_d * m12_7),
+            2.0 * theta_d * m_p_l,
+            2.0 * delta_d * c_theta2_m_p_l,
+            m_p * m12_2 + m_t * m12_2,
+            m_p_l * s_delta_s_theta,
+            -m_p_l_c_delta_c_theta,
+            m_p * m12_6 + m_t * m12_6,
+            c_theta_m_p_l,
+            0.0,
+            s_phi * t_c_psi,
+            c_delta * s_theta_m_p_l,
+            m_p_l * s_delta_c_theta,
+            -h_t,
+            ((h * rs1_6_0 + y * rsdd2_4_0) * c_theta
+                + ((h * (m12_0 - m12_1) + rsdd2_4_4) * s_delta + r3_3 * c_delta_c_psi)
+                    * s_theta) * m_p_l,
+            ((h * m12_2 - rsdd2_4_4) * c_delta + r3_3 * s_delta_c_psi) * c_theta_m_p_l,
+            -s_phi * x_t,
+            (r1_40 * s_chi_c_theta
+                + (r1_40 * s_delta_c_chi - rs1_5_2 * c_delta) * s_theta) * m_p_l,
+            (rs2_5_7 * c_delta_c_chi + rsd2_6_2 * s_delta) * c_theta_m_p_l,
+            s_psi * h_t + c_phi_c_psi * x_t,
+            ((r2_19 * s_chi + rs1_5_2 * c_chi) * c_theta
+                + (r2_19 * c_chi + rsd2_6_2 * s_chi) * s_delta_s_theta) * m_p_l,
+            (r3_3 * c_chi + rs1_5_2 * s_chi) * m_p_l_c_delta_c_theta,
+            m_p * (((rqd1_2_3 - rqd1_2_2) * s_psi - rqd1_2_4) * s_phi + rqd1_2_5),
+            0.0,
+            0.0,
+        ],
+    );
+    crate::common::linearize_columns(&factor, q_dd, dr, MODEL)
 }
 /** The accelerations q'' = (y, theta, delta)'' solving `M q'' = f - c`.
 
@@ -1988,7 +2660,17 @@ pub fn accelerations(
     let rhs = generalized_forces(p, q_d, u) - c;
     crate::common::solve_mass_matrix(m, rhs, MODEL, SINGULAR)
 }
-/// The linearization about the state (q, q') with the prescribed motions and inputs as given: x = (q, q'), x' = A x + B u + E0 s + E1 s' + E2 s'' to first order in the deviations (see [`crate::Linearization`]); the derivatives are those of [`jacobians`], the accelerations solve M q'' = f - c.
+/// The partial derivatives of the residual `M q'' + c - f` as [`crate::Jacobians`], for the [`crate::Model`] interface: the values of [`jacobians_static`].
+pub fn jacobians(
+    p: &Params,
+    q: &Vector3<f64>,
+    q_d: &Vector3<f64>,
+    s: &Prescribed,
+    u: &Inputs,
+) -> crate::Jacobians {
+    jacobians_static(p, q, q_d, s, u).into()
+}
+/// The linearization about the state (q, q') with the prescribed motions and inputs as given: x = (q, q'), x' = A x + B u + E0 s + E1 s' + E2 s'' to first order in the deviations (see [`crate::Linearization`]), assembled from [`linearization_static`].
 pub fn linearization(
     p: &Params,
     q: &Vector3<f64>,
@@ -1996,82 +2678,7 @@ pub fn linearization(
     s: &Prescribed,
     u: &Inputs,
 ) -> Result<crate::Linearization, EomError> {
-    crate::common::check_finite(
-        &[
-            "m_t",
-            "m_p",
-            "h",
-            "x",
-            "g",
-            "b",
-            "y",
-            "y_d",
-            "theta",
-            "theta_d",
-            "delta",
-            "delta_d",
-            "x_s",
-            "x_s_d",
-            "x_s_dd",
-            "y_s",
-            "y_s_d",
-            "y_s_dd",
-            "z",
-            "z_d",
-            "z_dd",
-            "phi",
-            "phi_d",
-            "phi_dd",
-            "psi",
-            "psi_d",
-            "psi_dd",
-            "chi",
-            "chi_d",
-            "chi_dd",
-            "l",
-            "l_d",
-            "l_dd",
-            "f_y",
-        ],
-        [
-            p.m_t,
-            p.m_p,
-            p.h,
-            p.x,
-            p.g,
-            p.b,
-            q[0],
-            q_d[0],
-            q[1],
-            q_d[1],
-            q[2],
-            q_d[2],
-            s.x_s,
-            s.x_s_d,
-            s.x_s_dd,
-            s.y_s,
-            s.y_s_d,
-            s.y_s_dd,
-            s.z,
-            s.z_d,
-            s.z_dd,
-            s.phi,
-            s.phi_d,
-            s.phi_dd,
-            s.psi,
-            s.psi_d,
-            s.psi_dd,
-            s.chi,
-            s.chi_d,
-            s.chi_dd,
-            s.l,
-            s.l_d,
-            s.l_dd,
-            u.f_y,
-        ],
-    )?;
-    let j = jacobians(p, q, q_d, s, u);
-    crate::linearize(&j, &[false; 3], MODEL, SINGULAR)
+    linearization_static(p, q, q_d, s, u).map(crate::Linearization::from)
 }
 #[allow(unused_variables)]
 impl crate::Model for Params {

@@ -641,39 +641,39 @@ fn potential_energy_in<L: crate::trig::Lanes>(
     let u_1 = (h * c_phi + y * s_phi) * c_psi;
     g * (m_p * (z - l * c_delta * c_theta - u_0 + u_1) + m_t * (z - u_0 + u_1))
 }
-/// The partial derivatives of the residual `M q'' + c - f`, derived symbolically: M, c - f and their derivatives with respect to q, q', the prescribed motions with their rates and accelerations, and the inputs (see [`crate::Jacobians`]); [`linearization`] makes the state-space matrices of them.
-pub fn jacobians(
+/// The partial derivatives of the residual `M q'' + c - f`, derived symbolically: M, c - f and their derivatives with respect to q, q', the prescribed motions with their rates and accelerations, and the inputs, in the model's dimensions and without the heap (see [`crate::StaticJacobians`]); [`jacobians`] gives the same values as [`crate::Jacobians`], and [`linearization_static`] makes the state-space matrices of them.
+pub fn jacobians_static(
     p: &Params,
     q: &Vector2<f64>,
     q_d: &Vector2<f64>,
     s: &Prescribed,
-) -> crate::Jacobians {
+) -> crate::StaticJacobians<2, 3, 0> {
     #[cfg(target_arch = "x86_64")]
     if let Some(lanes) = crate::trig::Avx2::detect() {
-        return unsafe { jacobians_avx2(lanes, p, q, q_d, s) };
+        return unsafe { jacobians_static_avx2(lanes, p, q, q_d, s) };
     }
-    jacobians_in(crate::trig::Baseline, p, q, q_d, s)
+    jacobians_static_in(crate::trig::Baseline, p, q, q_d, s)
 }
-/// [`jacobians`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+/// [`jacobians_static`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn jacobians_avx2(
+fn jacobians_static_avx2(
     lanes: crate::trig::Avx2,
     p: &Params,
     q: &Vector2<f64>,
     q_d: &Vector2<f64>,
     s: &Prescribed,
-) -> crate::Jacobians {
-    jacobians_in(lanes, p, q, q_d, s)
+) -> crate::StaticJacobians<2, 3, 0> {
+    jacobians_static_in(lanes, p, q, q_d, s)
 }
 #[inline(always)]
-fn jacobians_in<L: crate::trig::Lanes>(
+fn jacobians_static_in<L: crate::trig::Lanes>(
     lanes: L,
     p: &Params,
     q: &Vector2<f64>,
     q_d: &Vector2<f64>,
     s: &Prescribed,
-) -> crate::Jacobians {
+) -> crate::StaticJacobians<2, 3, 0> {
     let g = p.g;
     let h = p.h;
     let l = p.l;
@@ -761,23 +761,16 @@ fn jacobians_in<L: crate::trig::Lanes>(
     let phi_d_s_delta_m_psi = phi_d * s_delta_m_psi;
     let psi_d_c_delta_m_psi = psi_d * c_delta_m_psi;
     let rsd2_3_0 = x * c_delta_m_psi;
-    crate::Jacobians {
-        m: nalgebra::DMatrix::from_row_slice(2, 2, &[l2_m_p, 0.0, 0.0, m22_0 * l2_m_p]),
-        c_minus_f: nalgebra::DMatrix::from_row_slice(
-                2,
-                1,
-                &[
-                    ((h * r1_3 - r1_6) * c_theta
-                        + (r1_8 + r1_10 + r1_16 + r1_25) * s_theta) * l_m_p,
-                    (r2_0 - 2.0 * s_theta * theta_d_l_delta_d + r2_1 + r2_3)
-                        * c_theta_l_m_p,
-                ],
-            )
-            .column(0)
-            .into_owned(),
-        q: nalgebra::DMatrix::from_row_slice(
-            2,
-            2,
+    crate::StaticJacobians {
+        m: nalgebra::SMatrix::from_row_slice(&[l2_m_p, 0.0, 0.0, m22_0 * l2_m_p]),
+        c_minus_f: nalgebra::SVector::from_column_slice(
+            &[
+                ((h * r1_3 - r1_6) * c_theta + (r1_8 + r1_10 + r1_16 + r1_25) * s_theta)
+                    * l_m_p,
+                (r2_0 - 2.0 * s_theta * theta_d_l_delta_d + r2_1 + r2_3) * c_theta_l_m_p,
+            ],
+        ),
+        q: nalgebra::SMatrix::from_row_slice(
             &[
                 ((h * (r1_2 - r1_1) + r1_6) * s_theta - l_delta_d2
                     + (2.0 * r1_8 + r1_10 + r1_16 + r1_25) * c_theta) * l_m_p,
@@ -786,9 +779,7 @@ fn jacobians_in<L: crate::trig::Lanes>(
                 (r1_10 + r1_16 + r1_25) * c_theta_l_m_p,
             ],
         ),
-        q_d: nalgebra::DMatrix::from_row_slice(
-            2,
-            2,
+        q_d: nalgebra::SMatrix::from_row_slice(
             &[
                 0.0,
                 2.0 * rqd1_2_0,
@@ -797,9 +788,7 @@ fn jacobians_in<L: crate::trig::Lanes>(
             ],
         ),
         s: [
-            nalgebra::DMatrix::from_row_slice(
-                2,
-                3,
+            nalgebra::SMatrix::from_row_slice(
                 &[
                     0.0,
                     ((h * r1_5 + y * r1_3) * c_theta
@@ -813,9 +802,7 @@ fn jacobians_in<L: crate::trig::Lanes>(
                     (rq1_2_2 * c_delta_m_psi + r2_2 * s_delta_m_psi) * c_theta_l_m_p,
                 ],
             ),
-            nalgebra::DMatrix::from_row_slice(
-                2,
-                3,
+            nalgebra::SMatrix::from_row_slice(
                 &[
                     0.0,
                     2.0
@@ -838,9 +825,7 @@ fn jacobians_in<L: crate::trig::Lanes>(
                         * c_theta_l_m_p,
                 ],
             ),
-            nalgebra::DMatrix::from_row_slice(
-                2,
-                3,
+            nalgebra::SMatrix::from_row_slice(
                 &[
                     c_delta * s_theta_l_m_p,
                     (h * (-rsd1_2_2 - rsd1_2_3) + y * (rsd1_2_0 - rsd1_2_1)) * l_m_p,
@@ -851,18 +836,245 @@ fn jacobians_in<L: crate::trig::Lanes>(
                 ],
             ),
         ],
-        u: nalgebra::DMatrix::zeros(2, 0),
-        m_q: vec![
-            nalgebra::DMatrix::from_row_slice(2, 2, & [0.0, 0.0, 0.0, - 2.0 *
-            m_p_c_theta_l2_s_theta]), nalgebra::DMatrix::from_row_slice(2, 2, & [0.0,
-            0.0, 0.0, 0.0])
+        u: nalgebra::SMatrix::zeros(),
+        m_q: [
+            nalgebra::SMatrix::from_row_slice(
+                &[0.0, 0.0, 0.0, -2.0 * m_p_c_theta_l2_s_theta],
+            ),
+            nalgebra::SMatrix::zeros(),
         ],
-        m_s: vec![
-            nalgebra::DMatrix::from_row_slice(2, 2, & [0.0, 0.0, 0.0, 0.0]),
-            nalgebra::DMatrix::from_row_slice(2, 2, & [0.0, 0.0, 0.0, 0.0]),
-            nalgebra::DMatrix::from_row_slice(2, 2, & [0.0, 0.0, 0.0, 0.0])
+        m_s: [
+            nalgebra::SMatrix::zeros(),
+            nalgebra::SMatrix::zeros(),
+            nalgebra::SMatrix::zeros(),
         ],
     }
+}
+/// The linearization about the state (q, q') with the prescribed motions and inputs as given, in the model's dimensions and without the heap: q'' and its derivatives, the lower rows of A, B and E (see [`crate::StaticLinearization`]). The derivatives are those of [`jacobians_static`], computed here in the same function: q'' solves M q'' = f - c, then d q''/dz = -M^-1 (d(c - f)/dz + (dM/dz) q'') for every variable z, the mass terms written out where dM/dz is not zero.
+///
+/// Errors: [`EomError::NonFinite`] naming the first input that is NaN or infinite, [`EomError::Overflow`] when M, a right-hand side or a solution is not finite for finite inputs, [`EomError::SingularMassMatrix`] when M is not positive definite (theta = +-90 deg, the load level with the trolley, or a non-positive mass or length).
+pub fn linearization_static(
+    p: &Params,
+    q: &Vector2<f64>,
+    q_d: &Vector2<f64>,
+    s: &Prescribed,
+) -> Result<crate::StaticLinearization<2, 3, 0>, EomError> {
+    crate::common::check_finite(
+        &[
+            "m_t",
+            "m_p",
+            "h",
+            "l",
+            "x",
+            "g",
+            "y",
+            "theta",
+            "theta_d",
+            "delta",
+            "delta_d",
+            "z",
+            "z_d",
+            "z_dd",
+            "phi",
+            "phi_d",
+            "phi_dd",
+            "psi",
+            "psi_d",
+            "psi_dd",
+        ],
+        [
+            p.m_t,
+            p.m_p,
+            p.h,
+            p.l,
+            p.x,
+            p.g,
+            p.y,
+            q[0],
+            q_d[0],
+            q[1],
+            q_d[1],
+            s.z,
+            s.z_d,
+            s.z_dd,
+            s.phi,
+            s.phi_d,
+            s.phi_dd,
+            s.psi,
+            s.psi_d,
+            s.psi_dd,
+        ],
+    )?;
+    #[cfg(target_arch = "x86_64")]
+    if let Some(lanes) = crate::trig::Avx2::detect() {
+        return unsafe { linearization_static_avx2(lanes, p, q, q_d, s) };
+    }
+    linearization_static_in(crate::trig::Baseline, p, q, q_d, s)
+}
+/// [`linearization_static`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn linearization_static_avx2(
+    lanes: crate::trig::Avx2,
+    p: &Params,
+    q: &Vector2<f64>,
+    q_d: &Vector2<f64>,
+    s: &Prescribed,
+) -> Result<crate::StaticLinearization<2, 3, 0>, EomError> {
+    linearization_static_in(lanes, p, q, q_d, s)
+}
+#[inline(always)]
+fn linearization_static_in<L: crate::trig::Lanes>(
+    lanes: L,
+    p: &Params,
+    q: &Vector2<f64>,
+    q_d: &Vector2<f64>,
+    s: &Prescribed,
+) -> Result<crate::StaticLinearization<2, 3, 0>, EomError> {
+    let g = p.g;
+    let h = p.h;
+    let l = p.l;
+    let m_p = p.m_p;
+    let x = p.x;
+    let y = p.y;
+    let delta = q[1];
+    let delta_d = q_d[1];
+    let theta = q[0];
+    let theta_d = q_d[0];
+    let phi = s.phi;
+    let phi_d = s.phi_d;
+    let phi_dd = s.phi_dd;
+    let psi = s.psi;
+    let psi_d = s.psi_d;
+    let psi_dd = s.psi_dd;
+    let z_dd = s.z_dd;
+    let ([s_delta, s_phi, s_psi, s_theta], [c_delta, c_phi, c_psi, c_theta]) = lanes
+        .sin_cos_n([delta, phi, psi, theta]);
+    let c_delta_m_psi = s_delta * s_psi + c_delta * c_psi;
+    let s_delta_m_psi = s_delta * c_psi - s_psi * c_delta;
+    let m11_0 = l.powi(2);
+    let l2_m_p = m11_0 * m_p;
+    let m22_0 = c_theta.powi(2);
+    let r1_0 = phi_d.powi(2);
+    let r1_1 = r1_0 * s_phi;
+    let r1_2 = phi_dd * c_phi;
+    let r1_3 = r1_1 - r1_2;
+    let r1_4 = phi_dd * s_phi;
+    let r1_5 = r1_0 * c_phi + r1_4;
+    let r1_6 = y * r1_5;
+    let r1_7 = delta_d.powi(2);
+    let l_delta_d2 = l * r1_7;
+    let r1_8 = c_theta * l_delta_d2;
+    let r1_9 = g + z_dd;
+    let r1_10 = r1_9 * c_delta;
+    let r1_11 = psi_d.powi(2);
+    let r1_12 = r1_0 + r1_11;
+    let r1_13 = r1_12 * c_phi;
+    let r1_14 = x * psi_dd;
+    let r1_15 = h * (-r1_4 - r1_13) - r1_14 + y * (r1_2 + (-r1_0 - r1_11) * s_phi);
+    let r1_16 = r1_15 * c_delta_m_psi;
+    let r1_17 = x * psi_d;
+    let r1_18 = h * s_phi;
+    let r1_19 = y * c_phi;
+    let r1_20 = h * c_phi;
+    let r1_21 = y * s_phi;
+    let r1_22 = r1_20 + r1_21;
+    let r1_23 = psi_dd * r1_22;
+    let r1_24 = psi_d * (phi_d * (2.0 * (r1_19 - r1_18)) - r1_17) + r1_23;
+    let r1_25 = r1_24 * s_delta_m_psi;
+    let l_m_p = l * m_p;
+    let r2_0 = r1_9 * s_delta;
+    let r2_1 = r1_15 * s_delta_m_psi;
+    let r2_2 = psi_d * (r1_17 + phi_d * (2.0 * (r1_18 - r1_19))) - r1_23;
+    let r2_3 = r2_2 * c_delta_m_psi;
+    let l_delta_d = l * delta_d;
+    let theta_d_l_delta_d = theta_d * l_delta_d;
+    let c_theta_l_m_p = c_theta * l_m_p;
+    let rq1_2_0 = r1_4 + r1_13;
+    let rq1_2_1 = r1_12 * s_phi - r1_2;
+    let rq1_2_2 = h * rq1_2_0 + r1_14 + y * rq1_2_1;
+    let rq1_2_3 = rq1_2_2 * s_delta_m_psi - r2_0 + r1_24 * c_delta_m_psi;
+    let t_s_theta = rq1_2_3 * s_theta;
+    let m_p_c_theta = m_p * c_theta;
+    let l2_s_theta = m11_0 * s_theta;
+    let m_p_c_theta_l2_s_theta = m_p_c_theta * l2_s_theta;
+    let rqd1_2_0 = delta_d * m_p_c_theta_l2_s_theta;
+    let phi_d_psi_d = phi_d * psi_d;
+    let rs1_2_0 = c_phi * phi_d_psi_d;
+    let rs1_2_1 = psi_dd * s_phi;
+    let rs1_2_2 = s_phi * phi_d_psi_d;
+    let rs1_2_3 = psi_dd * c_phi;
+    let rs1_2_4 = h * rq1_2_1 - y * rq1_2_0;
+    let s_theta_l_m_p = s_theta * l_m_p;
+    let s_theta_c_delta_m_psi = s_theta * c_delta_m_psi;
+    let rsd1_2_0 = c_phi * s_theta_c_delta_m_psi;
+    let rsd1_2_1 = s_phi * c_theta;
+    let rsd1_2_2 = s_phi * s_theta_c_delta_m_psi;
+    let rsd1_2_3 = c_theta * c_phi;
+    let rsd1_2_4 = r1_19 - r1_18;
+    let t_s_delta_m_psi = rsd1_2_4 * s_delta_m_psi;
+    let rsd1_3_0 = x * s_delta_m_psi;
+    let rsd1_3_1 = r1_22 * c_delta_m_psi;
+    let phi_d_s_delta_m_psi = phi_d * s_delta_m_psi;
+    let psi_d_c_delta_m_psi = psi_d * c_delta_m_psi;
+    let rsd2_3_0 = x * c_delta_m_psi;
+    let (factor, q_dd) = crate::common::accelerations_static(
+        nalgebra::SMatrix::from_row_slice(&[l2_m_p, 0.0, 0.0, m22_0 * l2_m_p]),
+        nalgebra::SVector::from_column_slice(
+            &[
+                ((h * r1_3 - r1_6) * c_theta + (r1_8 + r1_10 + r1_16 + r1_25) * s_theta)
+                    * l_m_p,
+                (r2_0 - 2.0 * s_theta * theta_d_l_delta_d + r2_1 + r2_3) * c_theta_l_m_p,
+            ],
+        ),
+        MODEL,
+        SINGULAR,
+    )?;
+    let dr: nalgebra::SMatrix<f64, 2, 13> = nalgebra::SMatrix::from_column_slice(
+        &[
+            ((h * (r1_2 - r1_1) + r1_6) * s_theta - l_delta_d2
+                + (2.0 * r1_8 + r1_10 + r1_16 + r1_25) * c_theta) * l_m_p,
+            (2.0 * (1.0 - 2.0 * m22_0) * theta_d_l_delta_d + t_s_theta) * l_m_p
+                + -2.0 * m_p_c_theta_l2_s_theta * q_dd[1],
+            l_m_p * t_s_theta,
+            (r1_10 + r1_16 + r1_25) * c_theta_l_m_p,
+            0.0,
+            -2.0 * rqd1_2_0,
+            2.0 * rqd1_2_0,
+            -2.0 * theta_d * m_p_c_theta_l2_s_theta,
+            0.0,
+            0.0,
+            ((h * r1_5 + y * r1_3) * c_theta
+                + ((h * (-2.0 * rs1_2_0 - rs1_2_1) + y * (rs1_2_3 - 2.0 * rs1_2_2))
+                    * s_delta_m_psi + rs1_2_4 * c_delta_m_psi) * s_theta) * l_m_p,
+            ((h * (2.0 * rs1_2_0 + rs1_2_1) + y * (2.0 * rs1_2_2 - rs1_2_3))
+                * c_delta_m_psi + rs1_2_4 * s_delta_m_psi) * c_theta_l_m_p,
+            (r2_1 + r2_3) * s_theta_l_m_p,
+            (rq1_2_2 * c_delta_m_psi + r2_2 * s_delta_m_psi) * c_theta_l_m_p,
+            0.0,
+            0.0,
+            2.0
+                * (phi_d * (h * (rsd1_2_1 - rsd1_2_0) - y * (rsd1_2_2 + rsd1_2_3))
+                    + psi_d * s_theta * t_s_delta_m_psi) * l_m_p,
+            2.0
+                * (h * (s_phi * psi_d_c_delta_m_psi - c_phi * phi_d_s_delta_m_psi)
+                    - y * (s_phi * phi_d_s_delta_m_psi + c_phi * psi_d_c_delta_m_psi))
+                * c_theta_l_m_p,
+            2.0 * (rsd1_2_4 * phi_d_s_delta_m_psi + psi_d * (-rsd1_3_0 - rsd1_3_1))
+                * s_theta_l_m_p,
+            2.0
+                * (phi_d * (r1_18 - r1_19) * c_delta_m_psi
+                    + psi_d * (rsd2_3_0 + (-r1_20 - r1_21) * s_delta_m_psi))
+                * c_theta_l_m_p,
+            c_delta * s_theta_l_m_p,
+            s_delta * c_theta_l_m_p,
+            (h * (-rsd1_2_2 - rsd1_2_3) + y * (rsd1_2_0 - rsd1_2_1)) * l_m_p,
+            t_s_delta_m_psi * c_theta_l_m_p,
+            (r1_22 * s_delta_m_psi - rsd2_3_0) * s_theta_l_m_p,
+            -(rsd1_3_0 + rsd1_3_1) * c_theta_l_m_p,
+        ],
+    );
+    crate::common::linearize_columns(&factor, q_dd, dr, MODEL)
 }
 /** The accelerations q'' = (theta, delta)'' solving `M q'' = f - c`.
 
@@ -923,61 +1135,23 @@ pub fn accelerations(
     let rhs = -c;
     crate::common::solve_mass_matrix(m, rhs, MODEL, SINGULAR)
 }
-/// The linearization about the state (q, q') with the prescribed motions and inputs as given: x = (q, q'), x' = A x + B u + E0 s + E1 s' + E2 s'' to first order in the deviations (see [`crate::Linearization`]); the derivatives are those of [`jacobians`], the accelerations solve M q'' = f - c.
+/// The partial derivatives of the residual `M q'' + c - f` as [`crate::Jacobians`], for the [`crate::Model`] interface: the values of [`jacobians_static`].
+pub fn jacobians(
+    p: &Params,
+    q: &Vector2<f64>,
+    q_d: &Vector2<f64>,
+    s: &Prescribed,
+) -> crate::Jacobians {
+    jacobians_static(p, q, q_d, s).into()
+}
+/// The linearization about the state (q, q') with the prescribed motions and inputs as given: x = (q, q'), x' = A x + B u + E0 s + E1 s' + E2 s'' to first order in the deviations (see [`crate::Linearization`]), assembled from [`linearization_static`].
 pub fn linearization(
     p: &Params,
     q: &Vector2<f64>,
     q_d: &Vector2<f64>,
     s: &Prescribed,
 ) -> Result<crate::Linearization, EomError> {
-    crate::common::check_finite(
-        &[
-            "m_t",
-            "m_p",
-            "h",
-            "l",
-            "x",
-            "g",
-            "y",
-            "theta",
-            "theta_d",
-            "delta",
-            "delta_d",
-            "z",
-            "z_d",
-            "z_dd",
-            "phi",
-            "phi_d",
-            "phi_dd",
-            "psi",
-            "psi_d",
-            "psi_dd",
-        ],
-        [
-            p.m_t,
-            p.m_p,
-            p.h,
-            p.l,
-            p.x,
-            p.g,
-            p.y,
-            q[0],
-            q_d[0],
-            q[1],
-            q_d[1],
-            s.z,
-            s.z_d,
-            s.z_dd,
-            s.phi,
-            s.phi_d,
-            s.phi_dd,
-            s.psi,
-            s.psi_d,
-            s.psi_dd,
-        ],
-    )?;
-    let j = jacobians(p, q, q_d, s);
-    crate::linearize(&j, &[false; 2], MODEL, SINGULAR)
+    linearization_static(p, q, q_d, s).map(crate::Linearization::from)
 }
 #[allow(unused_variables)]
 impl crate::Model for Params {

@@ -19,6 +19,7 @@ mod trig;
 pub use common::{
     EomError, Jacobians, Linearization, Model, Quantity, linearize, solve_mass_matrix_dyn,
 };
+pub use common::{StaticJacobians, StaticLinearization, linearize_static};
 /// The models of this crate, by name.
 pub const MODELS: [&str; 3] = ["crane", "crane_held", "crane6"];
 /// The model `name` with its default parameters, behind the one interface of
