@@ -360,7 +360,7 @@ fn check_static_paths(samples: &[Sample]) -> bool {
         let o = OurSample::from(x);
         let dynamic = o.p.linearization(&x.q, &x.q_d, &x.s, &[x.f_y], &[false; 3]);
         let ours = crane::linearization(&o.p, &o.q, &o.q_d, &o.s, &o.u);
-        let generic = harbor_eom::linearize_static::<3, 3, 1, 16>(
+        let generic = harbor_eom::linearize_static(
             &crane::jacobians_static(&o.p, &o.q, &o.q_d, &o.s, &o.u),
             crane::MODEL,
             crane::SINGULAR,
@@ -496,7 +496,7 @@ fn add_ours<'a>(contenders: &mut Vec<Contender<'a>>, samples: &[Sample]) {
         let mut acc = 0.0;
         for j in &js {
             let j = black_box(j);
-            let l = harbor_eom::linearize_static::<3, 3, 1, 16>(j, crane::MODEL, crane::SINGULAR);
+            let l = harbor_eom::linearize_static(j, crane::MODEL, crane::SINGULAR);
             if let Ok(l) = l {
                 acc += black_box(l).q_dd_q[(0, 1)];
             }

@@ -366,7 +366,9 @@ fn function(ctx: &Ctx<'_>, spec: FnSpec<'_>) -> Result<Function, ModelError> {
     let lets = &body.lets;
     let fname = format_ident!("{}", spec.name);
     let zero: Vec<bool> = spec.outputs.iter().map(|o| o.expr.is_zero()).collect();
-    let (ret_ty, value) = result_tokens(ctx, &body, &zero, spec.ret, &mut names);
+    // The arguments by the names they have where the value is computed.
+    let args_here = if body.ops.trig == 0 { &pub_call } else { &call };
+    let (ret_ty, value) = result_tokens(ctx, &body, &zero, spec.ret, &mut names, args_here);
     let checks = if spec.checked {
         ctx.input_checks(&all_args)
     } else {
@@ -432,13 +434,15 @@ fn function(ctx: &Ctx<'_>, spec: FnSpec<'_>) -> Result<Function, ModelError> {
     })
 }
 
-/// The return type and value of a function; `zero[k]` tells whether output k is zero.
+/// The return type and value of a function; `zero[k]` tells whether output k is zero, `args`
+/// are the function's arguments by their names there.
 fn result_tokens(
     ctx: &Ctx<'_>,
     body: &Body,
     zero: &[bool],
     ret: Ret,
     names: &mut Names,
+    args: &[TokenStream],
 ) -> (TokenStream, TokenStream) {
     let n = ctx.n;
     let (vt, mt) = types(n);
@@ -511,7 +515,7 @@ fn result_tokens(
             )
         }
         Ret::StaticLinearization { ns, nu } => {
-            linearization_tokens(n, ns, nu, results, zero, names)
+            linearization_tokens(n, ns, nu, results, zero, names, args)
         }
     }
 }
@@ -555,7 +559,8 @@ impl JacobianLayout {
 
 /// The tail of `linearization_static`: q'' and the factorization of M from M and c - f,
 /// then the right-hand sides dr/dz = d(c - f)/dz + (dM/dz) q'' as columns (z = q, q', u,
-/// s, s', s''), each mass term written out only where dM/dz is not zero, and their solution.
+/// s, s', s''), each mass term written out only where dM/dz is not zero, and their solution;
+/// where that is not finite, the error of `linearize_static` of `jacobians_static(args)`.
 fn linearization_tokens(
     n: usize,
     ns: usize,
@@ -563,11 +568,13 @@ fn linearization_tokens(
     results: &[TokenStream],
     zero: &[bool],
     names: &mut Names,
+    args: &[TokenStream],
 ) -> (TokenStream, TokenStream) {
     let at = JacobianLayout { n, ns, nu };
     let factor = format_ident!("{}", names.fresh("factor"));
     let q_dd = format_ident!("{}", names.fresh("q_dd"));
     let dr = format_ident!("{}", names.fresh("dr"));
+    let lin = format_ident!("{}", names.fresh("linearization"));
     let m: Vec<&TokenStream> = (0..n)
         .flat_map(|i| (0..n).map(move |j| at.m(i, j)))
         .map(|k| &results[k])
@@ -618,7 +625,10 @@ fn linearization_tokens(
             let #dr: nalgebra::SMatrix<f64, #nl, #nwl> = nalgebra::SMatrix::from_column_slice(&[
                 #(#columns),*
             ]);
-            crate::common::linearize_columns(&#factor, #q_dd, #dr, MODEL)
+            if let Some(#lin) = crate::common::linearize_columns(&#factor, #q_dd, #dr) {
+                return Ok(#lin);
+            }
+            Err(crate::common::linearization_error(jacobians_static(#(#args),*), MODEL, SINGULAR))
         },
     )
 }

@@ -572,50 +572,58 @@ runtime! {
         Ok((factor, q_dd))
     }
 
-    /// The right-hand sides dr/dz of the derivatives d q''/dz = -M^-1 dr/dz, as the columns
-    /// of one N x W matrix: z = q, q', u, s, s', s'' in turn, the order in which
-    /// [`linearize`] solves them, with dr/dz = d(c - f)/dz + (dM/dz) q''.
+    /// -M^-1 dr for one block of right-hand sides dr/dz, with the checks of
+    /// [`solve_mass_matrix_dyn`] (of dr, then of the solution).
     #[inline(always)]
-    fn right_hand_sides<const N: usize, const NS: usize, const NU: usize, const W: usize>(
-        j: &StaticJacobians<N, NS, NU>,
-        q_dd: &SVector<f64, N>,
-    ) -> SMatrix<f64, N, W> {
-        let dr_q = with_mass_terms(&j.q, &j.m_q, q_dd);
-        let dr_s = with_mass_terms(&j.s[0], &j.m_s, q_dd);
-        let blocks: [&[f64]; 6] = [
-            dr_q.as_slice(),
-            j.q_d.as_slice(),
-            j.u.as_slice(),
-            dr_s.as_slice(),
-            j.s[1].as_slice(),
-            j.s[2].as_slice(),
-        ];
-        SMatrix::from_iterator(blocks.into_iter().flatten().copied())
+    fn solved_block<const N: usize, const C: usize>(
+        factor: &StaticFactor<N>,
+        dr: SMatrix<f64, N, C>,
+        model: &'static str,
+    ) -> Result<SMatrix<f64, N, C>, EomError> {
+        check_result(dr.as_slice(), model, "the right-hand side")?;
+        let mut x = dr;
+        factor.solve_columns(&mut x);
+        check_result(x.as_slice(), model, "the solution of M X = B")?;
+        Ok(negated_columns(&x, 0))
     }
 
-    /// The error [`linearize`] returns where the solution of the right-hand sides `dr`
-    /// (columns, as [`linearize_columns`] takes them) is not all finite: its checks in its
-    /// order, each block's right-hand side and then its solution.
-    #[cold]
-    fn first_overflow<const N: usize, const W: usize>(
-        factor: &StaticFactor<N>,
-        dr: &SMatrix<f64, N, W>,
-        blocks: [usize; 6],
+    /// [`linearize`] with nothing held, in the model's dimensions and without the heap: the
+    /// same operations in the same order, so the same bits and the same errors, with M
+    /// factored once.
+    pub fn linearize_static<const N: usize, const NS: usize, const NU: usize>(
+        j: &StaticJacobians<N, NS, NU>,
         model: &'static str,
+        condition: &'static str,
+    ) -> Result<StaticLinearization<N, NS, NU>, EomError> {
+        let (factor, q_dd) = accelerations_static(j.m, j.c_minus_f, model, condition)?;
+        let dr_q = with_mass_terms(&j.q, &j.m_q, &q_dd);
+        let dr_s = with_mass_terms(&j.s[0], &j.m_s, &q_dd);
+        // In the order in which linearize solves them.
+        let q_dd_q = solved_block(&factor, dr_q, model)?;
+        let q_dd_q_d = solved_block(&factor, j.q_d, model)?;
+        let q_dd_u = solved_block(&factor, j.u, model)?;
+        let q_dd_s = [
+            solved_block(&factor, dr_s, model)?,
+            solved_block(&factor, j.s[1], model)?,
+            solved_block(&factor, j.s[2], model)?,
+        ];
+        Ok(StaticLinearization { q_dd, q_dd_q, q_dd_q_d, q_dd_u, q_dd_s })
+    }
+
+    /// The error of [`linearize_static`] for jacobians where [`linearize_columns`] found a
+    /// solution that is not finite: the generated code computes them again for it, so that
+    /// the common case need not keep its right-hand sides.
+    #[cold]
+    #[inline(never)]
+    pub fn linearization_error<const N: usize, const NS: usize, const NU: usize>(
+        jacobians: StaticJacobians<N, NS, NU>,
+        model: &'static str,
+        condition: &'static str,
     ) -> EomError {
-        let mut x = *dr;
-        factor.solve_columns(&mut x);
-        let mut col = 0;
-        for cols in blocks {
-            if !dr.columns(col, cols).iter().all(|v| v.is_finite()) {
-                return EomError::Overflow { model, quantity: "the right-hand side" };
-            }
-            if !x.columns(col, cols).iter().all(|v| v.is_finite()) {
-                break;
-            }
-            col += cols;
+        match linearize_static(&jacobians, model, condition) {
+            Err(e) => e,
+            Ok(_) => EomError::Overflow { model, quantity: "the solution of M X = B" },
         }
-        EomError::Overflow { model, quantity: "the solution of M X = B" }
     }
 
     /// Columns `col..col + C` of `x`, negated: one block of d q''/dz.
@@ -624,30 +632,35 @@ runtime! {
         x: &SMatrix<f64, N, W>,
         col: usize,
     ) -> SMatrix<f64, N, C> {
-        -x.fixed_columns::<C>(col)
+        let mut out = SMatrix::<f64, N, C>::zeros();
+        for c in 0..C {
+            for i in 0..N {
+                out[(i, c)] = -x[(i, col + c)];
+            }
+        }
+        out
     }
 
     /// The derivatives d q''/dz = -M^-1 dr/dz, given the factorization of M and q'' of
     /// [`accelerations_static`] and the W = 2N + NU + 3NS right-hand sides dr/dz as the
     /// columns of `dr` (z = q, q', u, s, s', s'' in turn): per right-hand side the
-    /// operations of [`linearize`] in its order, checked after in one pass; the errors are
-    /// those of [`linearize`].
+    /// operations of [`linearize`] in its order, solved side by side. None where the
+    /// solution is not all finite (a non-finite right-hand side gives a non-finite
+    /// solution): [`linearization_error`] then gives the error.
     #[inline(always)]
     pub fn linearize_columns<const N: usize, const NS: usize, const NU: usize, const W: usize>(
         factor: &StaticFactor<N>,
         q_dd: SVector<f64, N>,
         dr: SMatrix<f64, N, W>,
-        model: &'static str,
-    ) -> Result<StaticLinearization<N, NS, NU>, EomError> {
+    ) -> Option<StaticLinearization<N, NS, NU>> {
         const { assert!(W == 2 * N + NU + 3 * NS, "W counts the right-hand sides") };
         let mut x = dr;
         factor.solve_columns(&mut x);
-        // A non-finite right-hand side gives a non-finite solution.
         if !all_finite(x.as_slice()) {
-            return Err(first_overflow(factor, &dr, [N, N, NU, NS, NS, NS], model));
+            return None;
         }
         let s = 2 * N + NU;
-        Ok(StaticLinearization {
+        Some(StaticLinearization {
             q_dd,
             q_dd_q: negated_columns(&x, 0),
             q_dd_q_d: negated_columns(&x, N),
@@ -658,20 +671,6 @@ runtime! {
                 negated_columns(&x, s + 2 * NS),
             ],
         })
-    }
-
-    /// [`linearize`] with nothing held, in the model's dimensions and without the heap: the
-    /// same operations in the same order, so the same bits and the same errors. M is
-    /// factored once for the W = 2N + NU + 3NS right-hand sides of the derivatives, which are
-    /// solved side by side.
-    #[inline(always)]
-    pub fn linearize_static<const N: usize, const NS: usize, const NU: usize, const W: usize>(
-        j: &StaticJacobians<N, NS, NU>,
-        model: &'static str,
-        condition: &'static str,
-    ) -> Result<StaticLinearization<N, NS, NU>, EomError> {
-        let (factor, q_dd) = accelerations_static(j.m, j.c_minus_f, model, condition)?;
-        linearize_columns(&factor, q_dd, right_hand_sides::<N, NS, NU, W>(j, &q_dd), model)
     }
 
     /// The one interface of every generated model: what it is made of and what it computes,
@@ -914,7 +913,46 @@ mod tests {
         j
     }
 
-    /// The static path gives the dynamic path's bits, for random jacobians.
+    /// The right-hand sides dr/dz as the columns [`linearize_columns`] takes (as the
+    /// generated code writes them): z = q, q', u, s, s', s'' with the mass terms.
+    fn columns<const N: usize, const NS: usize, const NU: usize, const W: usize>(
+        j: &StaticJacobians<N, NS, NU>,
+        q_dd: &SVector<f64, N>,
+    ) -> SMatrix<f64, N, W> {
+        let dr_q = with_mass_terms(&j.q, &j.m_q, q_dd);
+        let dr_s = with_mass_terms(&j.s[0], &j.m_s, q_dd);
+        let blocks: [&[f64]; 6] = [
+            dr_q.as_slice(),
+            j.q_d.as_slice(),
+            j.u.as_slice(),
+            dr_s.as_slice(),
+            j.s[1].as_slice(),
+            j.s[2].as_slice(),
+        ];
+        SMatrix::from_iterator(blocks.into_iter().flatten().copied())
+    }
+
+    /// The column path: accelerations_static, then linearize_columns (None on a solution
+    /// that is not finite, then linearization_error).
+    fn by_columns<const N: usize, const NS: usize, const NU: usize, const W: usize>(
+        j: &StaticJacobians<N, NS, NU>,
+        condition: &'static str,
+    ) -> Result<StaticLinearization<N, NS, NU>, EomError> {
+        let (factor, q_dd) = accelerations_static(j.m, j.c_minus_f, "t", condition)?;
+        linearize_columns(&factor, q_dd, columns::<N, NS, NU, W>(j, &q_dd))
+            .ok_or_else(|| linearization_error(*j, "t", condition))
+    }
+
+    fn bits(l: &Linearization) -> Vec<u64> {
+        let mut v: Vec<f64> = l.a.iter().chain(l.b.iter()).copied().collect();
+        for e in &l.e {
+            v.extend(e.iter());
+        }
+        v.extend(l.q_dd.iter());
+        v.into_iter().map(f64::to_bits).collect()
+    }
+
+    /// Both static paths give the dynamic path's bits, for random jacobians.
     fn static_is_dynamic<const N: usize, const NS: usize, const NU: usize, const W: usize>(
         seed: u64,
     ) {
@@ -922,25 +960,16 @@ mod tests {
         for _ in 0..200 {
             let j = random_jacobians::<N, NS, NU>(&mut rng);
             let want = linearize(&Jacobians::from(j), &[false; N], "t", "never").unwrap();
-            let got =
-                Linearization::from(linearize_static::<N, NS, NU, W>(&j, "t", "never").unwrap());
-            let bits = |l: &Linearization| -> Vec<u64> {
-                let mut v: Vec<f64> = l.a.iter().chain(l.b.iter()).copied().collect();
-                for e in &l.e {
-                    v.extend(e.iter());
+            let got = Linearization::from(linearize_static(&j, "t", "never").unwrap());
+            let cols = Linearization::from(by_columns::<N, NS, NU, W>(&j, "never").unwrap());
+            for l in [&got, &cols] {
+                assert_eq!(l.coordinates, want.coordinates);
+                assert_eq!((l.a.shape(), l.b.shape()), (want.a.shape(), want.b.shape()));
+                for (g, w) in l.e.iter().zip(&want.e) {
+                    assert_eq!(g.shape(), w.shape());
                 }
-                v.extend(l.q_dd.iter());
-                v.into_iter().map(f64::to_bits).collect()
-            };
-            assert_eq!(got.coordinates, want.coordinates);
-            assert_eq!(
-                (got.a.shape(), got.b.shape()),
-                (want.a.shape(), want.b.shape())
-            );
-            for (g, w) in got.e.iter().zip(&want.e) {
-                assert_eq!(g.shape(), w.shape());
+                assert_eq!(bits(l), bits(&want));
             }
-            assert_eq!(bits(&got), bits(&want));
         }
     }
 
@@ -959,9 +988,9 @@ mod tests {
         let base = random_jacobians::<3, 2, 1>(&mut rng);
         let both = |j: StaticJacobians<3, 2, 1>| {
             let want = linearize(&Jacobians::from(j), &[false; 3], "t", "cond").unwrap_err();
-            let got = linearize_static::<3, 2, 1, 13>(&j, "t", "cond").unwrap_err();
-            assert_eq!(got, want);
-            got
+            assert_eq!(linearize_static(&j, "t", "cond").unwrap_err(), want);
+            assert_eq!(by_columns::<3, 2, 1, 13>(&j, "cond").unwrap_err(), want);
+            want
         };
         let mut j = base;
         j.m[(2, 2)] = -1.0;
@@ -1017,6 +1046,18 @@ mod tests {
         let mut j = base;
         j.m = SMatrix::identity() * 1e-300;
         j.q_d[(0, 0)] = 1e300;
+        assert!(matches!(
+            both(j),
+            EomError::Overflow {
+                quantity: "the solution of M X = B",
+                ..
+            }
+        ));
+        // The solution of d/dq overflows before the right-hand side of d/ds'' is checked.
+        let mut j = base;
+        j.m = SMatrix::identity() * 1e-300;
+        j.q[(1, 1)] = 1e300;
+        j.s[2][(0, 1)] = f64::NAN;
         assert!(matches!(
             both(j),
             EomError::Overflow {

@@ -1378,7 +1378,16 @@ fn linearization_static_in<L: crate::trig::Lanes>(
             -(x * s_delta_m_psi + r1_11 * c_delta_m_psi) * c_theta_l_m_p,
         ],
     );
-    crate::common::linearize_columns(&factor, q_dd, dr, MODEL)
+    if let Some(linearization) = crate::common::linearize_columns(&factor, q_dd, dr) {
+        return Ok(linearization);
+    }
+    Err(
+        crate::common::linearization_error(
+            jacobians_static(p, q, q_d, s, u),
+            MODEL,
+            SINGULAR,
+        ),
+    )
 }
 /** The accelerations q'' = (y, theta, delta)'' solving `M q'' = f - c`.
 

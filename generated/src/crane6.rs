@@ -2570,7 +2570,16 @@ fn linearization_static_in<L: crate::trig::Lanes>(
             0.0,
         ],
     );
-    crate::common::linearize_columns(&factor, q_dd, dr, MODEL)
+    if let Some(linearization) = crate::common::linearize_columns(&factor, q_dd, dr) {
+        return Ok(linearization);
+    }
+    Err(
+        crate::common::linearization_error(
+            jacobians_static(p, q, q_d, s, u),
+            MODEL,
+            SINGULAR,
+        ),
+    )
 }
 /** The accelerations q'' = (y, theta, delta)'' solving `M q'' = f - c`.
 

@@ -1074,7 +1074,16 @@ fn linearization_static_in<L: crate::trig::Lanes>(
             -(rsd1_3_0 + rsd1_3_1) * c_theta_l_m_p,
         ],
     );
-    crate::common::linearize_columns(&factor, q_dd, dr, MODEL)
+    if let Some(linearization) = crate::common::linearize_columns(&factor, q_dd, dr) {
+        return Ok(linearization);
+    }
+    Err(
+        crate::common::linearization_error(
+            jacobians_static(p, q, q_d, s),
+            MODEL,
+            SINGULAR,
+        ),
+    )
 }
 /** The accelerations q'' = (theta, delta)'' solving `M q'' = f - c`.
 
