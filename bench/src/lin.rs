@@ -35,7 +35,7 @@ const OURS_LIN: &str = "ours: linearization";
 const OURS_LIN_STATIC: &str = "ours: linearization_static (no heap)";
 const OURS_JAC: &str = "ours: jacobians alone";
 const OURS_JAC_STATIC: &str = "ours: jacobians_static alone (no heap)";
-const OURS_SOLVE_STATIC: &str = "ours: linearize_static alone (given jacobians)";
+const OURS_SOLVE_STATIC: &str = "ours: runtime linearize_static of given jacobians";
 
 /// The contender's name of a CasADi function.
 fn contender_name(kind: Kind, variant: Variant) -> String {
@@ -445,42 +445,39 @@ fn check_ours(_samples: &[Sample]) -> bool {
     true
 }
 
+/// Our contenders. Each result is consumed as `black_box(&result)`, in place, as CasADi's
+/// outputs are through `black_box(&mut buffer)`; the heap-backed results are then dropped,
+/// which is part of their cost.
 #[cfg(harbor_crane)]
 fn add_ours<'a>(contenders: &mut Vec<Contender<'a>>, samples: &[Sample]) {
     use crate::ours::OurSample;
     use harbor_eom::crane;
     let xs: Vec<OurSample> = samples.iter().map(OurSample::from).collect();
-    let ys = xs.clone();
+    let (ys, zs, ws) = (xs.clone(), xs.clone(), xs.clone());
     contenders.push(Contender::new(OURS_LIN, xs.len(), move || {
-        let mut acc = 0.0;
         for x in &xs {
             let x = black_box(x);
-            if let Ok(l) = crane::linearization(&x.p, &x.q, &x.q_d, &x.s, &x.u) {
-                acc += black_box(l).a[(3, 1)];
-            }
+            black_box(&crane::linearization(&x.p, &x.q, &x.q_d, &x.s, &x.u));
         }
-        acc
+        0.0
     }));
     contenders.push(Contender::new(OURS_JAC, ys.len(), move || {
         for x in &ys {
             let x = black_box(x);
-            black_box(crane::jacobians(&x.p, &x.q, &x.q_d, &x.s, &x.u));
+            black_box(&crane::jacobians(&x.p, &x.q, &x.q_d, &x.s, &x.u));
         }
         0.0
     }));
-    let zs = samples.iter().map(OurSample::from).collect::<Vec<_>>();
-    let ws = zs.clone();
     contenders.push(Contender::new(OURS_LIN_STATIC, zs.len(), move || {
-        let mut acc = 0.0;
         for x in &zs {
             let x = black_box(x);
-            if let Ok(l) = crane::linearization_static(&x.p, &x.q, &x.q_d, &x.s, &x.u) {
-                acc += black_box(l).q_dd_q[(0, 1)];
-            }
+            black_box(&crane::linearization_static(&x.p, &x.q, &x.q_d, &x.s, &x.u));
         }
-        acc
+        0.0
     }));
-    // The two halves of linearization_static apart, to see where its time goes.
+    // Where the time of linearization_static goes: the jacobians alone, and the generic
+    // runtime's linearize_static of given jacobians (which the emitted function does not
+    // call: it solves in the same function, in AVX2 lanes).
     let js: Vec<_> = ws
         .iter()
         .map(|x| crane::jacobians_static(&x.p, &x.q, &x.q_d, &x.s, &x.u))
@@ -488,20 +485,20 @@ fn add_ours<'a>(contenders: &mut Vec<Contender<'a>>, samples: &[Sample]) {
     contenders.push(Contender::new(OURS_JAC_STATIC, ws.len(), move || {
         for x in &ws {
             let x = black_box(x);
-            black_box(crane::jacobians_static(&x.p, &x.q, &x.q_d, &x.s, &x.u));
+            black_box(&crane::jacobians_static(&x.p, &x.q, &x.q_d, &x.s, &x.u));
         }
         0.0
     }));
     contenders.push(Contender::new(OURS_SOLVE_STATIC, js.len(), move || {
-        let mut acc = 0.0;
         for j in &js {
             let j = black_box(j);
-            let l = harbor_eom::linearize_static(j, crane::MODEL, crane::SINGULAR);
-            if let Ok(l) = l {
-                acc += black_box(l).q_dd_q[(0, 1)];
-            }
+            black_box(&harbor_eom::linearize_static(
+                j,
+                crane::MODEL,
+                crane::SINGULAR,
+            ));
         }
-        acc
+        0.0
     }));
 }
 

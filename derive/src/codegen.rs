@@ -157,8 +157,9 @@ impl Ctx<'_> {
     }
 
     /// `check_finite` of every input of a function with the argument names `args`, in a
-    /// fixed order: parameters, q and q' by coordinate, prescribed motions, inputs.
-    fn input_checks(&self, args: &BTreeMap<Arg, String>) -> TokenStream {
+    /// fixed order: parameters, q and q' by coordinate, prescribed motions, inputs;
+    /// `check_finite_inline` (the common case inlined) where `inline`.
+    fn input_checks(&self, args: &BTreeMap<Arg, String>, inline: bool) -> TokenStream {
         let sys = self.sys;
         let arg = |a: Arg| format_ident!("{}", args[&a]);
         let ident_of = |e: Expr| format_ident!("{}", e.as_symbol().expect("symbol").ident());
@@ -194,7 +195,12 @@ impl Ctx<'_> {
                 checks.push(quote! { #u.#id });
             }
         }
-        quote! { crate::common::check_finite(&[#(#check_names),*], [#(#checks),*])?; }
+        let check = if inline {
+            quote! { crate::common::check_finite_inline }
+        } else {
+            quote! { crate::common::check_finite }
+        };
+        quote! { #check(&[#(#check_names),*], [#(#checks),*])?; }
     }
 
     fn error(&self, symbol: Option<String>, message: String) -> ModelError {
@@ -370,7 +376,7 @@ fn function(ctx: &Ctx<'_>, spec: FnSpec<'_>) -> Result<Function, ModelError> {
     let args_here = if body.ops.trig == 0 { &pub_call } else { &call };
     let (ret_ty, value) = result_tokens(ctx, &body, &zero, spec.ret, &mut names, args_here);
     let checks = if spec.checked {
-        ctx.input_checks(&all_args)
+        ctx.input_checks(&all_args, true)
     } else {
         quote! {}
     };
@@ -1201,7 +1207,7 @@ fn module_tokens(
     let mut names = ctx.names();
     let args = ctx.arg_names(&mut names);
     let arg = |a: Arg| format_ident!("{}", args[&a]);
-    let input_checks = ctx.input_checks(&args);
+    let input_checks = ctx.input_checks(&args, false);
     let mut param_checks: Vec<TokenStream> = Vec::new();
     let mut param_check_names: Vec<String> = Vec::new();
     for par in &sys.parameters {

@@ -108,6 +108,19 @@ pub fn check_finite<const N: usize>(
         None => Ok(()),
     }
 }
+/// [`check_finite`] with its common case, every value finite, inlined into the caller:
+/// for the functions where the call itself is a measurable part of their time.
+#[inline(always)]
+pub fn check_finite_inline<const N: usize>(
+    names: &[&'static str; N],
+    values: [f64; N],
+) -> Result<(), EomError> {
+    if values.iter().fold(true, |all, v| all & v.is_finite()) {
+        Ok(())
+    } else {
+        check_finite(names, values)
+    }
+}
 /// `Err(Overflow)` when any entry of `values` is not finite.
 #[inline]
 pub fn check_result(

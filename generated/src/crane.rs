@@ -1080,7 +1080,7 @@ pub fn linearization_static(
     s: &Prescribed,
     u: &Inputs,
 ) -> Result<crate::StaticLinearization<3, 3, 1>, EomError> {
-    crate::common::check_finite(
+    crate::common::check_finite_inline(
         &[
             "m_t",
             "m_p",

@@ -859,7 +859,7 @@ pub fn linearization_static(
     q_d: &Vector2<f64>,
     s: &Prescribed,
 ) -> Result<crate::StaticLinearization<2, 3, 0>, EomError> {
-    crate::common::check_finite(
+    crate::common::check_finite_inline(
         &[
             "m_t",
             "m_p",
