@@ -447,16 +447,15 @@ runtime! {
         for Linearization
     {
         fn from(l: StaticLinearization<N, NS, NU>) -> Self {
-            let mut a = DMatrix::zeros(2 * N, 2 * N);
-            for i in 0..N {
-                a[(i, N + i)] = 1.0;
-            }
-            a.view_mut((N, 0), (N, N)).copy_from(&l.q_dd_q);
-            a.view_mut((N, N), (N, N)).copy_from(&l.q_dd_q_d);
+            // Each matrix written once, column by column: (0, I) over the lower rows of A,
+            // zeros over those of B and E.
+            let a = DMatrix::from_fn(2 * N, 2 * N, |r, c| match (r < N, c < N) {
+                (true, _) => if c == N + r { 1.0 } else { 0.0 },
+                (false, true) => l.q_dd_q[(r - N, c)],
+                (false, false) => l.q_dd_q_d[(r - N, c - N)],
+            });
             let lower = |d: &[f64], cols: usize| {
-                let mut out = DMatrix::zeros(2 * N, cols);
-                out.view_mut((N, 0), (N, cols)).copy_from_slice(d);
-                out
+                DMatrix::from_fn(2 * N, cols, |r, c| if r < N { 0.0 } else { d[c * N + r - N] })
             };
             Linearization {
                 coordinates: (0..N).collect(),
