@@ -2,6 +2,8 @@
 # Produces the CasADi peer of the benchmarks:
 #   bench/peer/out/venv/           a Python venv with casadi (pinned below)
 #   bench/peer/out/crane_casadi.c  CasADi's generated C for M and c (compiled by build.rs)
+#   bench/peer/out/crane_casadi_lin.c  the same for the linearization (A, B, E, q'') and
+#                                  the residual's partial derivatives (compiled by build.rs)
 #   bench/peer/out/peer.json       CasADi's derive/emit times and op counts, crane and chain,
 #                                  and SymPy's for the chain as far as SYMPY_BUDGET allows
 # Everything goes to bench/peer/out/, which git ignores. Re-running is cheap.
@@ -36,4 +38,4 @@ if [ "${SKIP_SYMPY:-0}" != "1" ]; then
     fi
     "$venv/bin/python" "$here/sympy_crane.py" --out "$out" --budget "${SYMPY_BUDGET:-20}"
 fi
-echo "peer ready; now: cargo run --release -p bench --bin eom  (or cargo bench -p bench)"
+echo "peer ready; now: cargo run --release -p bench --bin eom  (and --bin linearization; or cargo bench -p bench)"

@@ -244,7 +244,7 @@ fn print_ratios(stats: &[Stats], ours: &str, kind: Kind, target: Option<f64>) {
             worst = Some(worst.map_or(r, |b: f64| b.min(r)));
             let (rmed, rmin) = (p.median() / o.median(), p.min() / o.min());
             println!(
-                "  {name:<52} / {ours:<22}: {r:6.2}x (of medians {rmed:.2}x, of minima {rmin:.2}x)"
+                "  {name:<58} / {ours:<38}: {r:5.2}x (of medians {rmed:.2}x, of minima {rmin:.2}x)"
             );
         }
     }
