@@ -1439,42 +1439,42 @@ pub fn generalized_forces(p: &Params, q_d: &Vector4<f64>, u: &Inputs) -> Vector4
     let f_y = u.f_y;
     Vector4::new(f_x, f_y, -b * theta_d, -b * delta_d)
 }
-/// The partial derivatives of the residual `M q'' + c - f`, derived symbolically: M, c - f and their derivatives with respect to q, q', the prescribed motions with their rates and accelerations, and the inputs (see [`crate::Jacobians`]); [`linearization`] makes the state-space matrices of them.
-pub fn jacobians(
+/// The partial derivatives of the residual `M q'' + c - f`, derived symbolically: M, c - f and their derivatives with respect to q, q', the prescribed motions with their rates and accelerations, and the inputs, in the model's dimensions and without the heap (see [`crate::StaticJacobians`]); [`jacobians`] gives the same values as [`crate::Jacobians`], and [`linearization_static`] makes the state-space matrices of them.
+pub fn jacobians_static(
     p: &Params,
     q: &Vector4<f64>,
     q_d: &Vector4<f64>,
     s: &Prescribed,
     u: &Inputs,
-) -> crate::Jacobians {
+) -> crate::StaticJacobians<4, 7, 2> {
     #[cfg(target_arch = "x86_64")]
     if let Some(lanes) = crate::trig::Avx2::detect() {
-        return unsafe { jacobians_avx2(lanes, p, q, q_d, s, u) };
+        return unsafe { jacobians_static_avx2(lanes, p, q, q_d, s, u) };
     }
-    jacobians_in(crate::trig::Baseline, p, q, q_d, s, u)
+    jacobians_static_in(crate::trig::Baseline, p, q, q_d, s, u)
 }
-/// [`jacobians`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+/// [`jacobians_static`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn jacobians_avx2(
+fn jacobians_static_avx2(
     lanes: crate::trig::Avx2,
     p: &Params,
     q: &Vector4<f64>,
     q_d: &Vector4<f64>,
     s: &Prescribed,
     u: &Inputs,
-) -> crate::Jacobians {
-    jacobians_in(lanes, p, q, q_d, s, u)
+) -> crate::StaticJacobians<4, 7, 2> {
+    jacobians_static_in(lanes, p, q, q_d, s, u)
 }
 #[inline(always)]
-fn jacobians_in<L: crate::trig::Lanes>(
+fn jacobians_static_in<L: crate::trig::Lanes>(
     lanes: L,
     p: &Params,
     q: &Vector4<f64>,
     q_d: &Vector4<f64>,
     s: &Prescribed,
     u: &Inputs,
-) -> crate::Jacobians {
+) -> crate::StaticJacobians<4, 7, 2> {
     let b = p.b;
     let g = p.g;
     let h = p.h;
@@ -1897,10 +1897,8 @@ fn jacobians_in<L: crate::trig::Lanes>(
     let ms7_1_4_0 = -m14_2 * m_p_c_theta;
     let ms7_2_3_0 = m_p * m23_7;
     let ms7_2_4_0 = m24_4 * m_p_c_theta;
-    crate::Jacobians {
-        m: nalgebra::DMatrix::from_row_slice(
-            4,
-            4,
+    crate::StaticJacobians {
+        m: nalgebra::SMatrix::from_row_slice(
             &[
                 m11_0,
                 0.0,
@@ -1920,41 +1918,33 @@ fn jacobians_in<L: crate::trig::Lanes>(
                 m44_0 * m_p_l2,
             ],
         ),
-        c_minus_f: nalgebra::DMatrix::from_row_slice(
-                4,
-                1,
-                &[
-                    m_g
-                        * (h * (psi_dd * c_phi - 2.0 * phi_d * psi_d_s_phi) - x * r1_0
-                            - r1_1) - f_x
-                        + m_p * (r1_6 + r1_10 + (2.0 * r1_14 - g - z_dd + r1_20) * s_psi)
-                        + m_t * (r1_6 + r1_10 - r1_1)
-                        + (m_g
-                            * (h * (r1_22 * chi_d_c_phi + r1_23) - r1_25 + r1_26 + r1_27)
-                            + m_p * (r1_34 + r1_36 + r1_40 + r1_43)
-                            + m_t * (r1_34 + r1_36 + r1_26 + r1_27)) * c_psi,
-                    m_p
-                        * (r2_2 + r2_6 + (r2_7 + r2_10 + r2_13 + r2_14) * c_phi
-                            + ((g + z_dd + 2.0 * r2_17
-                                + chi_d * (chi_d * h_c_phi_c_psi + y * r2_20) + r2_21)
-                                * c_psi - r2_15 - psi_d * (2.0 * x_d + r2_16)
-                                + (r1_40 - r1_25 + r1_43) * s_psi) * s_phi) - f_y
-                        + m_t
-                            * (r2_2 + r2_6 + (r2_7 + r2_10 - r2_22 + r2_23) * c_phi
-                                + (psi_d * (-2.0 * x_d - r2_16) - r2_15
-                                    + (g + z_dd + chi_d * (2.0 * psi_d_y_c_phi + chi_d_t))
-                                        * c_psi + r2_26) * s_phi),
-                    b * theta_d
-                        + (2.0 * r3_0 + r3_26 + (r3_27 + r3_34 + r3_43) * s_theta)
-                            * m_p_l,
-                    b * delta_d + (2.0 * delta_d * r2_11 + r4_0 + r4_8) * c_theta_m_p_l,
-                ],
-            )
-            .column(0)
-            .into_owned(),
-        q: nalgebra::DMatrix::from_row_slice(
-            4,
-            4,
+        c_minus_f: nalgebra::SVector::from_column_slice(
+            &[
+                m_g
+                    * (h * (psi_dd * c_phi - 2.0 * phi_d * psi_d_s_phi) - x * r1_0
+                        - r1_1) - f_x
+                    + m_p * (r1_6 + r1_10 + (2.0 * r1_14 - g - z_dd + r1_20) * s_psi)
+                    + m_t * (r1_6 + r1_10 - r1_1)
+                    + (m_g * (h * (r1_22 * chi_d_c_phi + r1_23) - r1_25 + r1_26 + r1_27)
+                        + m_p * (r1_34 + r1_36 + r1_40 + r1_43)
+                        + m_t * (r1_34 + r1_36 + r1_26 + r1_27)) * c_psi,
+                m_p
+                    * (r2_2 + r2_6 + (r2_7 + r2_10 + r2_13 + r2_14) * c_phi
+                        + ((g + z_dd + 2.0 * r2_17
+                            + chi_d * (chi_d * h_c_phi_c_psi + y * r2_20) + r2_21)
+                            * c_psi - r2_15 - psi_d * (2.0 * x_d + r2_16)
+                            + (r1_40 - r1_25 + r1_43) * s_psi) * s_phi) - f_y
+                    + m_t
+                        * (r2_2 + r2_6 + (r2_7 + r2_10 - r2_22 + r2_23) * c_phi
+                            + (psi_d * (-2.0 * x_d - r2_16) - r2_15
+                                + (g + z_dd + chi_d * (2.0 * psi_d_y_c_phi + chi_d_t))
+                                    * c_psi + r2_26) * s_phi),
+                b * theta_d
+                    + (2.0 * r3_0 + r3_26 + (r3_27 + r3_34 + r3_43) * s_theta) * m_p_l,
+                b * delta_d + (2.0 * delta_d * r2_11 + r4_0 + r4_8) * c_theta_m_p_l,
+            ],
+        ),
+        q: nalgebra::SMatrix::from_row_slice(
             &[
                 -m11_0 * chi_d2_c_psi2 - r1_0 * m11_0,
                 (m_p * rq1_2_1 + m_t * rq1_2_1) * c_phi
@@ -2015,9 +2005,7 @@ fn jacobians_in<L: crate::trig::Lanes>(
                 (r3_34 + r3_43) * c_theta_m_p_l,
             ],
         ),
-        q_d: nalgebra::DMatrix::from_row_slice(
-            4,
-            4,
+        q_d: nalgebra::SMatrix::from_row_slice(
             &[
                 0.0,
                 2.0 * (m_p * rqd1_2_2 + m_t * rqd1_2_2),
@@ -2054,9 +2042,7 @@ fn jacobians_in<L: crate::trig::Lanes>(
             ],
         ),
         s: [
-            nalgebra::DMatrix::from_row_slice(
-                4,
-                7,
+            nalgebra::SMatrix::from_row_slice(
                 &[
                     0.0,
                     0.0,
@@ -2144,9 +2130,7 @@ fn jacobians_in<L: crate::trig::Lanes>(
                     (2.0 * delta_d * (r1_12 - 2.0 * r1_11) + r4_0 + r4_8) * m_p_c_theta,
                 ],
             ),
-            nalgebra::DMatrix::from_row_slice(
-                4,
-                7,
+            nalgebra::SMatrix::from_row_slice(
                 &[
                     0.0,
                     0.0,
@@ -2207,9 +2191,7 @@ fn jacobians_in<L: crate::trig::Lanes>(
                     2.0 * delta_d * c_theta2_m_p_l,
                 ],
             ),
-            nalgebra::DMatrix::from_row_slice(
-                4,
-                7,
+            nalgebra::SMatrix::from_row_slice(
                 &[
                     m11_0 * c_chi * c_psi,
                     m11_0 * s_chi_c_psi,
@@ -2249,42 +2231,1022 @@ fn jacobians_in<L: crate::trig::Lanes>(
                 ],
             ),
         ],
-        u: nalgebra::DMatrix::from_row_slice(
-            4,
-            2,
+        u: nalgebra::SMatrix::from_row_slice(
             &[-1.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0],
         ),
-        m_q: vec![
-            nalgebra::DMatrix::from_row_slice(4, 4, & [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
-            nalgebra::DMatrix::from_row_slice(4, 4, & [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
-            nalgebra::DMatrix::from_row_slice(4, 4, & [0.0, 0.0, mq3_1_3_0, mq3_1_4_0,
-            0.0, 0.0, mq3_2_3_0, mq3_2_4_0, mq3_1_3_0, mq3_2_3_0, 0.0, 0.0, mq3_1_4_0,
-            mq3_2_4_0, 0.0, - 2.0 * s_theta * l2_m_p_c_theta]),
-            nalgebra::DMatrix::from_row_slice(4, 4, & [0.0, 0.0, mq3_1_4_0, mq4_1_4_0,
-            0.0, 0.0, mq3_2_4_0, mq4_2_4_0, mq3_1_4_0, mq3_2_4_0, 0.0, 0.0, mq4_1_4_0,
-            mq4_2_4_0, 0.0, 0.0])
+        m_q: [
+            nalgebra::SMatrix::zeros(),
+            nalgebra::SMatrix::zeros(),
+            nalgebra::SMatrix::from_row_slice(
+                &[
+                    0.0,
+                    0.0,
+                    mq3_1_3_0,
+                    mq3_1_4_0,
+                    0.0,
+                    0.0,
+                    mq3_2_3_0,
+                    mq3_2_4_0,
+                    mq3_1_3_0,
+                    mq3_2_3_0,
+                    0.0,
+                    0.0,
+                    mq3_1_4_0,
+                    mq3_2_4_0,
+                    0.0,
+                    -2.0 * s_theta * l2_m_p_c_theta,
+                ],
+            ),
+            nalgebra::SMatrix::from_row_slice(
+                &[
+                    0.0,
+                    0.0,
+                    mq3_1_4_0,
+                    mq4_1_4_0,
+                    0.0,
+                    0.0,
+                    mq3_2_4_0,
+                    mq4_2_4_0,
+                    mq3_1_4_0,
+                    mq3_2_4_0,
+                    0.0,
+                    0.0,
+                    mq4_1_4_0,
+                    mq4_2_4_0,
+                    0.0,
+                    0.0,
+                ],
+            ),
         ],
-        m_s: vec![
-            nalgebra::DMatrix::from_row_slice(4, 4, & [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
-            nalgebra::DMatrix::from_row_slice(4, 4, & [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
-            nalgebra::DMatrix::from_row_slice(4, 4, & [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
-            nalgebra::DMatrix::from_row_slice(4, 4, & [0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-            ms4_2_3_0, ms4_2_4_0, 0.0, ms4_2_3_0, 0.0, 0.0, 0.0, ms4_2_4_0, 0.0, 0.0]),
-            nalgebra::DMatrix::from_row_slice(4, 4, & [0.0, 0.0, ms5_1_3_0, ms5_1_4_0,
-            0.0, 0.0, ms5_2_3_0, ms5_2_4_0, ms5_1_3_0, ms5_2_3_0, 0.0, 0.0, ms5_1_4_0,
-            ms5_2_4_0, 0.0, 0.0]), nalgebra::DMatrix::from_row_slice(4, 4, & [0.0, 0.0,
-            ms6_1_3_0, ms6_1_4_0, 0.0, 0.0, ms6_2_3_0, ms6_2_4_0, ms6_1_3_0, ms6_2_3_0,
-            0.0, 0.0, ms6_1_4_0, ms6_2_4_0, 0.0, 0.0]),
-            nalgebra::DMatrix::from_row_slice(4, 4, & [0.0, 0.0, ms7_1_3_0, ms7_1_4_0,
-            0.0, 0.0, ms7_2_3_0, ms7_2_4_0, ms7_1_3_0, ms7_2_3_0, 2.0 * m_p_l, 0.0,
-            ms7_1_4_0, ms7_2_4_0, 0.0, 2.0 * c_theta2_m_p_l])
+        m_s: [
+            nalgebra::SMatrix::zeros(),
+            nalgebra::SMatrix::zeros(),
+            nalgebra::SMatrix::zeros(),
+            nalgebra::SMatrix::from_row_slice(
+                &[
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    ms4_2_3_0,
+                    ms4_2_4_0,
+                    0.0,
+                    ms4_2_3_0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    ms4_2_4_0,
+                    0.0,
+                    0.0,
+                ],
+            ),
+            nalgebra::SMatrix::from_row_slice(
+                &[
+                    0.0,
+                    0.0,
+                    ms5_1_3_0,
+                    ms5_1_4_0,
+                    0.0,
+                    0.0,
+                    ms5_2_3_0,
+                    ms5_2_4_0,
+                    ms5_1_3_0,
+                    ms5_2_3_0,
+                    0.0,
+                    0.0,
+                    ms5_1_4_0,
+                    ms5_2_4_0,
+                    0.0,
+                    0.0,
+                ],
+            ),
+            nalgebra::SMatrix::from_row_slice(
+                &[
+                    0.0,
+                    0.0,
+                    ms6_1_3_0,
+                    ms6_1_4_0,
+                    0.0,
+                    0.0,
+                    ms6_2_3_0,
+                    ms6_2_4_0,
+                    ms6_1_3_0,
+                    ms6_2_3_0,
+                    0.0,
+                    0.0,
+                    ms6_1_4_0,
+                    ms6_2_4_0,
+                    0.0,
+                    0.0,
+                ],
+            ),
+            nalgebra::SMatrix::from_row_slice(
+                &[
+                    0.0,
+                    0.0,
+                    ms7_1_3_0,
+                    ms7_1_4_0,
+                    0.0,
+                    0.0,
+                    ms7_2_3_0,
+                    ms7_2_4_0,
+                    ms7_1_3_0,
+                    ms7_2_3_0,
+                    2.0 * m_p_l,
+                    0.0,
+                    ms7_1_4_0,
+                    ms7_2_4_0,
+                    0.0,
+                    2.0 * c_theta2_m_p_l,
+                ],
+            ),
         ],
     }
+}
+/// The linearization about the state (q, q') with the prescribed motions and inputs as given, in the model's dimensions and without the heap: q'' and its derivatives, the lower rows of A, B and E (see [`crate::StaticLinearization`]). The derivatives are those of [`jacobians_static`], computed here in the same function: q'' solves M q'' = f - c, then d q''/dz = -M^-1 (d(c - f)/dz + (dM/dz) q'') for every variable z, the mass terms written out where dM/dz is not zero.
+///
+/// Errors: [`EomError::NonFinite`] naming the first input that is NaN or infinite, [`EomError::Overflow`] when M, a right-hand side or a solution is not finite for finite inputs, [`EomError::SingularMassMatrix`] when M is not positive definite (theta = +-90 deg, the load level with the trolley, or a non-positive mass, or a rope of zero length).
+pub fn linearization_static(
+    p: &Params,
+    q: &Vector4<f64>,
+    q_d: &Vector4<f64>,
+    s: &Prescribed,
+    u: &Inputs,
+) -> Result<crate::StaticLinearization<4, 7, 2>, EomError> {
+    crate::common::check_finite_inline(
+        &[
+            "m_g",
+            "m_t",
+            "m_p",
+            "h",
+            "g",
+            "b",
+            "x",
+            "x_d",
+            "y",
+            "y_d",
+            "theta",
+            "theta_d",
+            "delta",
+            "delta_d",
+            "x_s",
+            "x_s_d",
+            "x_s_dd",
+            "y_s",
+            "y_s_d",
+            "y_s_dd",
+            "z",
+            "z_d",
+            "z_dd",
+            "phi",
+            "phi_d",
+            "phi_dd",
+            "psi",
+            "psi_d",
+            "psi_dd",
+            "chi",
+            "chi_d",
+            "chi_dd",
+            "l",
+            "l_d",
+            "l_dd",
+            "f_x",
+            "f_y",
+        ],
+        [
+            p.m_g,
+            p.m_t,
+            p.m_p,
+            p.h,
+            p.g,
+            p.b,
+            q[0],
+            q_d[0],
+            q[1],
+            q_d[1],
+            q[2],
+            q_d[2],
+            q[3],
+            q_d[3],
+            s.x_s,
+            s.x_s_d,
+            s.x_s_dd,
+            s.y_s,
+            s.y_s_d,
+            s.y_s_dd,
+            s.z,
+            s.z_d,
+            s.z_dd,
+            s.phi,
+            s.phi_d,
+            s.phi_dd,
+            s.psi,
+            s.psi_d,
+            s.psi_dd,
+            s.chi,
+            s.chi_d,
+            s.chi_dd,
+            s.l,
+            s.l_d,
+            s.l_dd,
+            u.f_x,
+            u.f_y,
+        ],
+    )?;
+    #[cfg(target_arch = "x86_64")]
+    if let Some(lanes) = crate::trig::Avx2::detect() {
+        return unsafe { linearization_static_avx2(lanes, p, q, q_d, s, u) };
+    }
+    linearization_static_in(crate::trig::Baseline, p, q, q_d, s, u)
+}
+/// [`linearization_static`] compiled with AVX2 enabled: calling it is sound because an `Avx2` token exists only when the CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn linearization_static_avx2(
+    lanes: crate::trig::Avx2,
+    p: &Params,
+    q: &Vector4<f64>,
+    q_d: &Vector4<f64>,
+    s: &Prescribed,
+    u: &Inputs,
+) -> Result<crate::StaticLinearization<4, 7, 2>, EomError> {
+    linearization_static_in(lanes, p, q, q_d, s, u)
+}
+#[inline(always)]
+fn linearization_static_in<L: crate::trig::Lanes>(
+    lanes: L,
+    p: &Params,
+    q: &Vector4<f64>,
+    q_d: &Vector4<f64>,
+    s: &Prescribed,
+    u: &Inputs,
+) -> Result<crate::StaticLinearization<4, 7, 2>, EomError> {
+    let b = p.b;
+    let g = p.g;
+    let h = p.h;
+    let m_g = p.m_g;
+    let m_p = p.m_p;
+    let m_t = p.m_t;
+    let delta = q[3];
+    let delta_d = q_d[3];
+    let theta = q[2];
+    let theta_d = q_d[2];
+    let x = q[0];
+    let x_d = q_d[0];
+    let y = q[1];
+    let y_d = q_d[1];
+    let chi = s.chi;
+    let chi_d = s.chi_d;
+    let chi_dd = s.chi_dd;
+    let l = s.l;
+    let l_d = s.l_d;
+    let l_dd = s.l_dd;
+    let phi = s.phi;
+    let phi_d = s.phi_d;
+    let phi_dd = s.phi_dd;
+    let psi = s.psi;
+    let psi_d = s.psi_d;
+    let psi_dd = s.psi_dd;
+    let x_s_dd = s.x_s_dd;
+    let y_s_dd = s.y_s_dd;
+    let z_dd = s.z_dd;
+    let f_x = u.f_x;
+    let f_y = u.f_y;
+    let (
+        [s_chi,
+        s_delta,
+        s_phi,
+        s_psi,
+        s_theta,
+        ],
+        [c_chi,
+        c_delta,
+        c_phi,
+        c_psi,
+        c_theta,
+        ],
+    ) = lanes.sin_cos_n([chi, delta, phi, psi, theta]);
+    let m11_0 = m_g + m_p + m_t;
+    let s_delta_c_chi = s_delta * c_chi;
+    let m13_0 = c_psi * s_delta_c_chi;
+    let m13_1 = s_psi * c_delta;
+    let m13_2 = m13_0 - m13_1;
+    let s_chi_c_psi = s_chi * c_psi;
+    let m13_3 = m13_2 * s_theta + c_theta * s_chi_c_psi;
+    let m_p_l = m_p * l;
+    let t_m_p_l = m13_3 * m_p_l;
+    let m13_4 = t_m_p_l;
+    let m14_0 = s_delta * s_psi;
+    let c_delta_c_psi = c_delta * c_psi;
+    let m14_1 = c_chi * c_delta_c_psi;
+    let m14_2 = m14_0 + m14_1;
+    let t_c_theta = m14_2 * c_theta;
+    let m_p_l_t_c_theta = m_p_l * t_c_theta;
+    let m14_3 = -m_p_l_t_c_theta;
+    let m22_0 = m_p + m_t;
+    let s_chi_c_phi = s_chi * c_phi;
+    let m23_0 = s_chi_c_phi;
+    let s_phi_s_psi = s_phi * s_psi;
+    let m23_1 = c_chi * s_phi_s_psi;
+    let m23_2 = m23_1 - m23_0;
+    let m23_3 = m23_2 * s_delta + s_phi * c_delta_c_psi;
+    let s_chi_s_psi = s_chi * s_psi;
+    let m23_4 = s_phi * s_chi_s_psi;
+    let c_chi_c_phi = c_chi * c_phi;
+    let m23_5 = c_chi_c_phi;
+    let m23_6 = m23_4 + m23_5;
+    let m23_7 = m23_3 * s_theta + m23_6 * c_theta;
+    let m23_8 = m23_7 * m_p_l;
+    let s_delta_c_psi = s_delta * c_psi;
+    let m24_0 = s_delta_c_psi;
+    let c_delta_c_chi = c_delta * c_chi;
+    let m24_1 = s_psi * c_delta_c_chi;
+    let m24_2 = m24_0 - m24_1;
+    let m24_3 = c_delta * s_chi_c_phi;
+    let m24_4 = m24_2 * s_phi + m24_3;
+    let c_theta_m_p_l = c_theta * m_p_l;
+    let m24_5 = m24_4 * c_theta_m_p_l;
+    let m33_0 = l.powi(2);
+    let m_p_l2 = m_p * m33_0;
+    let m44_0 = c_theta.powi(2);
+    let r1_0 = psi_d.powi(2);
+    let r1_1 = (g + z_dd) * s_psi;
+    let x_psi_d = x * psi_d;
+    let r1_2 = x_psi_d;
+    let r1_3 = y_d * s_phi;
+    let h_s_phi = h * s_phi;
+    let r1_4 = h_s_phi;
+    let y_c_phi = y * c_phi;
+    let r1_5 = y_c_phi;
+    let r1_6 = psi_d * (2.0 * r1_3 - r1_2 + phi_d * (2.0 * (r1_5 - r1_4)));
+    let h_c_phi = h * c_phi;
+    let r1_7 = h_c_phi;
+    let r1_8 = y * s_phi;
+    let r1_9 = r1_7 + r1_8;
+    let r1_10 = psi_dd * r1_9;
+    let theta_d_s_theta = theta_d * s_theta;
+    let r1_11 = l * theta_d_s_theta;
+    let l_d_c_theta = l_d * c_theta;
+    let r1_12 = l_d_c_theta;
+    let r1_13 = r1_11 - r1_12;
+    let delta_d_s_delta = delta_d * s_delta;
+    let r1_14 = r1_13 * delta_d_s_delta;
+    let r1_15 = l_d * theta_d_s_theta;
+    let r1_16 = delta_d.powi(2);
+    let r1_17 = theta_d.powi(2);
+    let r1_18 = l_dd + l * (-r1_16 - r1_17);
+    let r1_19 = r1_18 * c_theta - 2.0 * r1_15;
+    let r1_20 = r1_19 * c_delta;
+    let chi_d_s_psi = chi_d * s_psi;
+    let r1_21 = chi_d_s_psi;
+    let r1_22 = 2.0 * phi_d - r1_21;
+    let r1_23 = chi_dd * s_phi;
+    let r1_24 = chi_d.powi(2);
+    let x_c_psi = x * c_psi;
+    let r1_25 = r1_24 * x_c_psi;
+    let r1_26 = x_s_dd * c_chi;
+    let r1_27 = y_s_dd * s_chi;
+    let r1_28 = y_d * c_phi;
+    let r1_29 = x_c_psi;
+    let r1_30 = r1_9 * s_psi;
+    let r1_31 = -r1_29 - r1_30;
+    let r1_32 = chi_d * r1_31;
+    let r1_33 = phi_d * r1_9;
+    let r1_34 = chi_d * (r1_32 - 2.0 * r1_28 + 2.0 * r1_33);
+    let r1_35 = r1_4 - r1_5;
+    let r1_36 = chi_dd * r1_35;
+    let r1_37 = l * (r1_16 + r1_17) - l_dd;
+    let r1_38 = 2.0 * r1_15 + r1_37 * c_theta;
+    let delta_d_c_delta = delta_d * c_delta;
+    let r1_39 = x_s_dd + 2.0 * r1_13 * delta_d_c_delta + r1_38 * s_delta;
+    let r1_40 = r1_39 * c_chi;
+    let r1_41 = l_dd * s_theta;
+    let r1_42 = y_s_dd + theta_d * (2.0 * r1_12 - r1_11) + r1_41;
+    let r1_43 = r1_42 * s_chi;
+    let psi_d_s_phi = psi_d * s_phi;
+    let chi_d_c_phi = chi_d * c_phi;
+    let r2_0 = chi_dd * s_psi;
+    let r2_1 = r2_0 - phi_dd;
+    let r2_2 = h * r2_1;
+    let r2_3 = phi_d * s_psi;
+    let r2_4 = 2.0 * r2_3 - chi_d;
+    let r2_5 = phi_d.powi(2);
+    let r2_6 = y * (chi_d * r2_4 - r2_5);
+    let r2_7 = chi_dd * x_c_psi;
+    let r2_8 = x_d * c_psi;
+    let x_s_psi = x * s_psi;
+    let r2_9 = x_s_psi;
+    let c_phi_c_psi = c_phi * c_psi;
+    let h_c_phi_c_psi = h * c_phi_c_psi;
+    let r2_10 = chi_d * (2.0 * (r2_8 + psi_d * (h_c_phi_c_psi - r2_9)));
+    let r2_11 = r1_12 - r1_11;
+    let r2_12 = 2.0 * r2_11 * delta_d_c_delta - x_s_dd + r1_19 * s_delta;
+    let r2_13 = r2_12 * s_chi;
+    let r2_14 = r1_42 * c_chi;
+    let r2_15 = x * psi_dd;
+    let r2_16 = psi_d * r1_9;
+    let r2_17 = r2_11 * delta_d_s_delta;
+    let chi_d_c_psi = chi_d * c_psi;
+    let r2_18 = s_phi * chi_d_c_psi;
+    let r2_19 = psi_d * c_phi;
+    let r2_20 = r2_18 + 2.0 * r2_19;
+    let r2_21 = r1_38 * c_delta;
+    let r2_22 = x_s_dd * s_chi;
+    let r2_23 = y_s_dd * c_chi;
+    let p53 = r1_9 * c_psi;
+    let r2_24 = p53 - r2_9;
+    let r2_25 = r1_26 + r1_27;
+    let r2_26 = r2_25 * s_psi;
+    let psi_d_y_c_phi = psi_d * y_c_phi;
+    let chi_d_t = chi_d * r2_24;
+    let theta_d_l_d = theta_d * l_d;
+    let r3_0 = theta_d_l_d;
+    let psi_d_s_psi = psi_d * s_psi;
+    let x_psi_d_s_psi = x * psi_d_s_psi;
+    let r3_1 = x_psi_d_s_psi;
+    let psi_d_c_psi = psi_d * c_psi;
+    let r3_2 = h * psi_d_c_psi;
+    let r3_3 = chi_d - 2.0 * r2_3;
+    let r3_4 = y * psi_d_c_psi;
+    let r3_5 = y_d * s_psi;
+    let r3_6 = h * r3_3 + 2.0 * r3_4 + 2.0 * r3_5;
+    let r3_7 = y * r2_5;
+    let r3_8 = y * r2_1;
+    let r3_9 = h * phi_d;
+    let r3_10 = phi_d * (r3_9 - 2.0 * y_d);
+    let r3_11 = r2_7
+        + chi_d
+            * (2.0 * r2_8 - 2.0 * r3_1 + (2.0 * r3_2 + y * r2_4) * c_phi + r3_6 * s_phi)
+        + (r2_2 - r3_7) * c_phi + (r3_8 + r3_10) * s_phi;
+    let r3_12 = r3_11 * c_chi;
+    let r3_13 = 2.0 * (r1_33 - r1_28);
+    let r3_14 = x * r1_24;
+    let r3_15 = r1_6 - r3_14 + r1_10;
+    let r3_16 = x_d * psi_d;
+    let r3_17 = h * phi_dd;
+    let r3_18 = r1_24 + r2_5 + r1_0;
+    let r3_19 = (r3_17 + y * r3_18) * s_phi;
+    let r3_20 = -r1_24 - r2_5 - r1_0;
+    let r3_21 = y * phi_dd;
+    let r3_22 = y_d * phi_d;
+    let r3_23 = (h * r3_20 + r3_21 + 2.0 * r3_22) * c_phi - r2_15 - 2.0 * r3_16 - r3_19;
+    let r3_24 = chi_d * r3_13 + r1_36 + r3_15 * c_psi + r3_23 * s_psi;
+    let r3_25 = r3_24 * s_chi;
+    let r3_26 = (y_s_dd + r3_12 + r3_25) * c_theta;
+    let l_c_theta = l * c_theta;
+    let r3_27 = r1_16 * l_c_theta;
+    let r3_28 = r2_5 + r1_0;
+    let r3_29 = r3_17 + y * r3_28;
+    let r3_30 = r3_29 * s_phi;
+    let r3_31 = psi_d * (r1_2 - 2.0 * r1_3 + phi_d * (2.0 * (r1_4 - r1_5)));
+    let r3_32 = r3_31 - r1_10;
+    let r3_33 = g + z_dd
+        + ((h * (-r2_5 - r1_0) + r3_21 + 2.0 * r3_22) * c_phi - r2_15 - 2.0 * r3_16
+            - r3_30) * c_psi + r3_32 * s_psi;
+    let r3_34 = r3_33 * c_delta;
+    let r3_35 = h * r2_4 - 2.0 * r3_4 - 2.0 * r3_5;
+    let r3_36 = phi_dd - r2_0;
+    let r3_37 = y * r3_36;
+    let r3_38 = phi_d * (2.0 * y_d - r3_9);
+    let r3_39 = chi_d
+        * (2.0 * r3_1 - 2.0 * r2_8 + (y * r3_3 - 2.0 * r3_2) * c_phi + r3_35 * s_phi)
+        - r2_7 + (h * r3_36 + r3_7) * c_phi + (r3_37 + r3_38) * s_phi;
+    let r3_40 = r3_39 * s_chi;
+    let r3_41 = r3_24 * c_chi;
+    let r3_42 = x_s_dd + r3_40 + r3_41;
+    let r3_43 = r3_42 * s_delta;
+    let r4_0 = r3_33 * s_delta;
+    let r4_1 = -r1_7 - r1_8;
+    let r4_2 = phi_d * r4_1;
+    let r4_3 = r1_5 - r1_4;
+    let r4_4 = chi_dd * r4_3;
+    let r4_5 = r3_14 + r3_31 + psi_dd * r4_1;
+    let r4_6 = r2_15 + 2.0 * r3_16 + r3_19 + (h * r3_18 - r3_21 - 2.0 * r3_22) * c_phi;
+    let r4_7 = chi_d * (2.0 * (r1_28 + r4_2)) + r4_4 + r4_5 * c_psi + r4_6 * s_psi;
+    let r4_8 = (r3_11 * s_chi - x_s_dd + r4_7 * c_chi) * c_delta;
+    let rq1_1_0 = c_psi.powi(2);
+    let chi_d2_c_psi2 = r1_24 * rq1_1_0;
+    let rq1_2_0 = chi_dd * c_psi;
+    let rq1_2_1 = 2.0 * phi_d * psi_d - rq1_2_0;
+    let rq1_2_2 = m_p * r1_22 + m_t * r1_22;
+    let rq1_3_0 = l_d * m13_2;
+    let rq1_3_1 = l_d * delta_d_s_delta;
+    let rq1_3_2 = (2.0 * l_d * delta_d_c_delta + r1_18 * s_delta) * c_chi
+        - 2.0 * s_chi * theta_d_l_d;
+    let rq1_4_0 = m13_1 - m13_0;
+    let delta_d_l = delta_d * l;
+    let theta_d2_l = r1_17 * l;
+    let rq2_1_0 = chi_dd * c_phi_c_psi - r2_20 * chi_d_s_psi - psi_dd * s_phi;
+    let rq2_2_0 = s_phi.powi(2);
+    let rq2_2_1 = r2_5 + r1_0 * rq2_2_0;
+    let rq2_2_2 = chi_d * (rq2_2_0 * rq1_1_0 - 1.0) + 2.0 * r2_3
+        + 2.0 * c_phi_c_psi * psi_d_s_phi;
+    let rq2_3_0 = theta_d * l_c_theta;
+    let rq2_3_1 = l_d * s_theta;
+    let rq2_3_2 = s_psi * s_delta_c_chi + c_delta_c_psi;
+    let rq2_3_3 = l_d * rq2_3_2;
+    let rq2_4_0 = m24_1 - m24_0;
+    let rq3_1_0 = chi_d * psi_d_s_psi;
+    let rq3_1_1 = rq1_2_0 - 2.0 * rq3_1_0;
+    let rq3_1_2 = psi_dd * s_psi;
+    let rq3_1_3 = (r1_24 + r1_0) * c_psi;
+    let rq3_1_4 = -rq3_1_2 - rq3_1_3;
+    let rq3_1_5 = psi_dd * c_psi;
+    let rq3_1_6 = r1_0 * s_psi - rq3_1_5;
+    let rq3_1_7 = 2.0 * rq3_1_0 - rq1_2_0;
+    let rq3_2_0 = s_phi * psi_d_c_psi;
+    let rq3_2_1 = phi_d * psi_d_c_psi;
+    let rq3_2_2 = phi_dd * s_psi;
+    let rq3_2_3 = 2.0 * rq3_2_1 - chi_dd + rq3_2_2;
+    let rq3_2_4 = chi_d * phi_d;
+    let rq3_2_5 = 2.0 * rq3_2_4 + rq3_1_5 + r3_20 * s_psi;
+    let rq3_2_6 = r1_24 * s_chi;
+    let rq3_2_7 = c_chi * psi_d_c_psi;
+    let rq3_2_8 = psi_d * chi_d_c_psi;
+    let rq3_2_9 = phi_dd - 2.0 * rq3_2_8 - r2_0;
+    let rq3_2_10 = (phi_dd * c_psi - 2.0 * phi_d * psi_d_s_psi) * c_phi
+        + (-rq3_1_2 - r3_28 * c_psi) * s_phi;
+    let rq3_3_0 = r3_39 * c_chi;
+    let rq3_3_1 = r4_7 * s_chi;
+    let rq3_3_2 = 2.0 * r3_27 + r3_34 + r3_43;
+    let rq3_4_0 = h * r3_28 - r3_21 - 2.0 * r3_22;
+    let rq3_4_1 = r2_15 + 2.0 * r3_16 + r3_30 + rq3_4_0 * c_phi;
+    let rq3_4_2 = (rq3_4_1 * c_psi - g - z_dd + (r1_6 + r1_10) * s_psi) * s_delta;
+    let rq3_4_3 = r3_42 * c_delta;
+    let s_theta_m_p_l = s_theta * m_p_l;
+    let rq4_2_0 = 2.0 * rq3_2_8 - phi_dd + r2_0;
+    let rq4_2_1 = r3_18 * s_psi - 2.0 * rq3_2_4 - rq3_1_5;
+    let delta_d_c_theta = delta_d * c_theta;
+    let chi_d_c_phi_c_psi = chi_d * c_phi_c_psi;
+    let rqd1_2_0 = chi_d_c_phi_c_psi;
+    let rqd1_2_1 = psi_d_s_phi;
+    let rqd1_2_2 = rqd1_2_1 - rqd1_2_0;
+    let delta_d_s_theta = delta_d * s_theta;
+    let rqd1_3_0 = m14_2 * delta_d_s_theta;
+    let rqd1_3_1 = s_theta * s_chi_c_psi;
+    let p40 = m13_2 * c_theta;
+    let rqd1_3_2 = p40 - rqd1_3_1;
+    let rqd1_3_3 = theta_d * rqd1_3_2;
+    let rqd2_1_0 = rqd1_2_0 - rqd1_2_1;
+    let rqd2_3_0 = rq2_4_0 * s_phi - m24_3;
+    let rqd2_3_1 = rqd2_3_0 * delta_d_s_theta;
+    let s_delta_c_theta = s_delta * c_theta;
+    let rqd2_3_2 = c_chi * s_delta_c_theta;
+    let rqd2_3_3 = s_theta * s_chi;
+    let rqd2_3_4 = c_theta * c_delta_c_psi;
+    let s_chi_c_theta = s_chi * c_theta;
+    let rqd2_3_5 = (s_delta * s_chi_c_theta + s_theta * c_chi) * c_phi;
+    let rqd2_3_6 = ((rqd2_3_2 - rqd2_3_3) * s_psi + rqd2_3_4) * s_phi - rqd2_3_5;
+    let rqd2_3_7 = theta_d * rqd2_3_6;
+    let s_delta_s_theta = s_delta * s_theta;
+    let rqd3_1_0 = c_theta * c_chi - s_chi * s_delta_s_theta;
+    let rqd3_1_1 = rq2_3_2 * s_theta;
+    let rqd3_1_2 = c_theta * s_chi_s_psi;
+    let rqd3_2_0 = r1_21 - phi_d;
+    let rqd3_2_1 = r2_3 - chi_d;
+    let rqd3_2_2 = phi_d * c_phi_c_psi - s_phi * psi_d_s_psi;
+    let rqd3_2_3 = phi_d - r1_21;
+    let s_phi_c_chi = s_phi * c_chi;
+    let m_p_c_theta = m_p * c_theta;
+    let l2_m_p_c_theta = m33_0 * m_p_c_theta;
+    let rqd3_4_0 = delta_d_s_theta * l2_m_p_c_theta;
+    let rqd4_2_0 = chi_d - r2_3;
+    let t_c_phi = m22_0 * c_phi;
+    let rs1_4_0 = y_d * t_c_phi;
+    let rs1_4_1 = m11_0 * h_c_phi;
+    let t_s_phi = m22_0 * s_phi;
+    let rs1_4_2 = y * t_s_phi;
+    let rs1_4_3 = m11_0 * h_s_phi;
+    let rs1_4_4 = y * t_c_phi;
+    let rs1_4_5 = rs1_4_4 - rs1_4_3;
+    let rs1_4_6 = rs1_4_1 + rs1_4_2;
+    let rs1_5_0 = r1_24 * p53;
+    let rs1_5_1 = chi_d * (2.0 * (x * chi_d_c_psi + r1_28 + r4_2));
+    let rs1_5_2 = theta_d * (r1_11 - 2.0 * r1_12) - y_s_dd - r1_41;
+    let rs1_6_0 = r2_23 - r2_22;
+    let rs2_4_0 = h * (r1_0 - chi_d2_c_psi2);
+    let y_psi_d = y * psi_d;
+    let rs2_4_1 = chi_d_c_psi * y_psi_d;
+    let rs2_4_2 = chi_d
+        * (chi_d * ((2.0 * (r1_7 + r1_8)) * c_psi - r2_9) + 4.0 * psi_d * r4_3);
+    let rs2_4_3 = x * rq3_1_7;
+    let rs2_4_4 = x_d * chi_d_c_psi;
+    let rs2_5_0 = r1_29 + r1_30;
+    let t_c_psi = m22_0 * c_psi;
+    let y_phi_d = y * phi_d;
+    let t_s_psi = m22_0 * s_psi;
+    let h_t = h * m22_0;
+    let rs2_6_0 = -m23_4 - m23_5;
+    let p54 = m23_3 * c_theta;
+    let rs3_4_0 = chi_dd - 2.0 * rq3_2_1 - rq3_2_2;
+    let rs3_4_1 = y_d * psi_d_c_psi;
+    let rs3_4_2 = (h * rs3_4_0 + y * rq3_2_5 + 2.0 * rs3_4_1) * c_phi
+        + (h * rq4_2_1 + y * rs3_4_0 + 2.0 * y_d * rqd4_2_0) * s_phi;
+    let rs3_4_3 = (h * rq3_2_9 + y * (chi_d * r3_3 + r2_5)) * s_phi
+        + (r3_8 + chi_d * r3_6 + r3_10) * c_phi;
+    let rs3_4_4 = (psi_d * r3_13 + psi_dd * r1_35) * s_psi
+        + (rq3_4_0 * s_phi - r3_29 * c_phi) * c_psi;
+    let rs3_5_0 = x_d + r2_16;
+    let rs3_5_1 = rs3_5_0 * s_psi;
+    let rs3_5_2 = (r1_3 - r1_2 + phi_d * r4_3) * c_psi;
+    let rs3_5_3 = chi_d * (2.0 * (rs3_5_2 - rs3_5_1)) + chi_dd * r2_24;
+    let rs3_5_4 = r4_5 * s_psi + r3_23 * c_psi;
+    let rs3_5_5 = rq3_4_1 * s_psi + r3_32 * c_psi;
+    let rs3_5_6 = r1_2 - r1_3 + phi_d * r1_35;
+    let rs3_5_7 = rs3_5_6 * c_psi;
+    let rs3_5_8 = r2_9 + r4_1 * c_psi;
+    let c_delta_c_theta = c_delta * c_theta;
+    let m_p_l_c_delta_c_theta = m_p_l * c_delta_c_theta;
+    let rsd1_4_0 = r2_18 + r2_19;
+    let x_t = x * m22_0;
+    let rsd2_5_0 = s_psi * x_t;
+    let psi_d_h_c_phi = psi_d * h_c_phi;
+    let rsd2_5_1 = y * rqd2_1_0 - x_d - psi_d_h_c_phi;
+    let rsd3_4_0 = rqd3_2_0 * y_c_phi + (h * rqd3_2_3 - y_d) * s_phi;
+    let rsd3_4_1 = y * rqd4_2_0 - r3_2;
+    let rsd3_4_2 = h * rqd4_2_0 + r3_4 + r3_5;
+    let rsd3_4_3 = rsd3_4_1 * s_phi + rsd3_4_2 * c_phi;
+    let rsd3_4_4 = (h * psi_d_s_psi - c_psi * y_phi_d) * s_phi
+        + ((y_d - r3_9) * c_psi - y * psi_d_s_psi) * c_phi;
+    let rsd3_5_0 = rs3_5_2 - rs3_5_1;
+    let rsd3_5_1 = rs3_5_6 * s_psi - rs3_5_0 * c_psi;
+    let rsd3_6_0 = r3_2 + y * rqd3_2_1;
+    let rsd3_6_1 = r2_8 - r3_1 + rsd3_6_0 * c_phi + rsd3_4_2 * s_phi;
+    let rsd3_6_2 = r1_32 - r1_28 + r1_33;
+    let rsd3_6_3 = h * rqd3_2_1 - r3_4 - r3_5;
+    let c_theta2_m_p_l = m44_0 * m_p_l;
+    let s_psi_c_phi = s_psi * c_phi;
+    let rsdd3_4_0 = s_chi * s_psi_c_phi - s_phi_c_chi;
+    let rsdd3_4_1 = s_chi * s_phi;
+    let rsdd3_4_2 = c_chi * s_psi_c_phi;
+    let rsdd3_4_3 = rsdd3_4_1 + rsdd3_4_2;
+    let rsdd3_4_4 = y * rsdd3_4_3;
+    let mq3_1_3_0 = rqd1_3_2 * m_p_l;
+    let mq3_1_4_0 = m14_2 * s_theta_m_p_l;
+    let mq3_2_3_0 = rqd2_3_6 * m_p_l;
+    let mq3_2_4_0 = rqd2_3_0 * s_theta_m_p_l;
+    let mq4_1_4_0 = m_p_l * p40;
+    let mq4_2_4_0 = m_p_l * p54;
+    let ms4_2_3_0 = ((rsdd3_4_3 * s_delta + c_delta * c_phi_c_psi) * s_theta
+        + rsdd3_4_0 * c_theta) * m_p_l;
+    let ms4_2_4_0 = ((-rsdd3_4_1 - rsdd3_4_2) * c_delta + s_delta * c_phi_c_psi)
+        * c_theta_m_p_l;
+    let ms5_1_3_0 = -(rqd3_1_1 + rqd3_1_2) * m_p_l;
+    let ms5_1_4_0 = rq2_4_0 * c_theta_m_p_l;
+    let ms5_2_3_0 = s_phi * t_m_p_l;
+    let ms5_2_4_0 = -s_phi * m_p_l_t_c_theta;
+    let ms6_1_3_0 = rqd3_1_0 * c_psi * m_p_l;
+    let ms6_1_4_0 = m_p_l * c_delta_c_psi * s_chi_c_theta;
+    let ms6_2_3_0 = (m23_2 * c_theta - m23_6 * s_delta_s_theta) * m_p_l;
+    let ms6_2_4_0 = m23_6 * m_p_l_c_delta_c_theta;
+    let ms7_1_3_0 = m_p * m13_3;
+    let ms7_1_4_0 = -m14_2 * m_p_c_theta;
+    let ms7_2_3_0 = m_p * m23_7;
+    let ms7_2_4_0 = m24_4 * m_p_c_theta;
+    let (factor, q_dd) = crate::common::accelerations_static(
+        nalgebra::SMatrix::from_row_slice(
+            &[
+                m11_0,
+                0.0,
+                m13_4,
+                m14_3,
+                0.0,
+                m22_0,
+                m23_8,
+                m24_5,
+                m13_4,
+                m23_8,
+                m_p_l2,
+                0.0,
+                m14_3,
+                m24_5,
+                0.0,
+                m44_0 * m_p_l2,
+            ],
+        ),
+        nalgebra::SVector::from_column_slice(
+            &[
+                m_g
+                    * (h * (psi_dd * c_phi - 2.0 * phi_d * psi_d_s_phi) - x * r1_0
+                        - r1_1) - f_x
+                    + m_p * (r1_6 + r1_10 + (2.0 * r1_14 - g - z_dd + r1_20) * s_psi)
+                    + m_t * (r1_6 + r1_10 - r1_1)
+                    + (m_g * (h * (r1_22 * chi_d_c_phi + r1_23) - r1_25 + r1_26 + r1_27)
+                        + m_p * (r1_34 + r1_36 + r1_40 + r1_43)
+                        + m_t * (r1_34 + r1_36 + r1_26 + r1_27)) * c_psi,
+                m_p
+                    * (r2_2 + r2_6 + (r2_7 + r2_10 + r2_13 + r2_14) * c_phi
+                        + ((g + z_dd + 2.0 * r2_17
+                            + chi_d * (chi_d * h_c_phi_c_psi + y * r2_20) + r2_21)
+                            * c_psi - r2_15 - psi_d * (2.0 * x_d + r2_16)
+                            + (r1_40 - r1_25 + r1_43) * s_psi) * s_phi) - f_y
+                    + m_t
+                        * (r2_2 + r2_6 + (r2_7 + r2_10 - r2_22 + r2_23) * c_phi
+                            + (psi_d * (-2.0 * x_d - r2_16) - r2_15
+                                + (g + z_dd + chi_d * (2.0 * psi_d_y_c_phi + chi_d_t))
+                                    * c_psi + r2_26) * s_phi),
+                b * theta_d
+                    + (2.0 * r3_0 + r3_26 + (r3_27 + r3_34 + r3_43) * s_theta) * m_p_l,
+                b * delta_d + (2.0 * delta_d * r2_11 + r4_0 + r4_8) * c_theta_m_p_l,
+            ],
+        ),
+        MODEL,
+        SINGULAR,
+    )?;
+    let dr: nalgebra::SMatrix<f64, 4, 31> = nalgebra::SMatrix::from_column_slice(
+        &[
+            -m11_0 * chi_d2_c_psi2 - r1_0 * m11_0,
+            m_p * rq2_1_0 + m_t * rq2_1_0,
+            ((rq3_1_1 * c_chi + rq3_1_4 * s_chi) * c_theta
+                + (rq3_1_6 * c_delta + (rq3_1_7 * s_chi + rq3_1_4 * c_chi) * s_delta)
+                    * s_theta) * m_p_l,
+            (rq3_1_6 * s_delta
+                + (rq3_1_1 * s_chi + (rq3_1_2 + rq3_1_3) * c_chi) * c_delta)
+                * c_theta_m_p_l,
+            (m_p * rq1_2_1 + m_t * rq1_2_1) * c_phi
+                + (rq1_2_2 * chi_d_c_psi + psi_dd * m22_0) * s_phi,
+            chi_d * (m_p * rq2_2_2 + m_t * rq2_2_2) - m_p * rq2_2_1 - m_t * rq2_2_1,
+            (((chi_d * (2.0 * rq3_2_0 + r2_4 * c_phi) - r2_5 * c_phi + r2_1 * s_phi)
+                * c_chi + (rq3_2_3 * c_phi + rq3_2_5 * s_phi) * s_chi) * c_theta
+                + (((rq3_2_6 + phi_d * (2.0 * rq3_2_7 + (phi_d - 2.0 * r1_21) * s_chi)
+                    + (rq3_2_2 - chi_dd) * c_chi) * c_phi
+                    + (rq3_2_9 * s_chi + rq3_2_5 * c_chi) * s_phi) * s_delta
+                    + rq3_2_10 * c_delta) * s_theta) * m_p_l,
+            (((phi_d * ((2.0 * r1_21 - phi_d) * s_chi - 2.0 * rq3_2_7) - rq3_2_6
+                + (chi_dd - rq3_2_2) * c_chi) * c_phi
+                + (rq4_2_0 * s_chi + rq4_2_1 * c_chi) * s_phi) * c_delta
+                + rq3_2_10 * s_delta) * c_theta_m_p_l,
+            m_p
+                * ((theta_d
+                    * (l * (delta_d * (2.0 * (m14_0 + m14_1)) - theta_d * s_chi_c_psi)
+                        + 2.0 * rq1_3_0) + l_dd * s_chi_c_psi) * c_theta
+                    + ((2.0 * rq1_3_1 + r1_37 * c_delta) * s_psi + rq1_3_2 * c_psi)
+                        * s_theta) + mq3_1_3_0 * q_dd[2] + mq3_1_4_0 * q_dd[3],
+            m_p
+                * ((((r1_37 * s_theta - 2.0 * theta_d * l_d_c_theta) * s_delta
+                    - 2.0 * (rq2_3_0 + rq2_3_1) * delta_d_c_delta) * s_chi
+                    + (theta_d * (-rq2_3_0 - 2.0 * rq2_3_1) + l_dd * c_theta) * c_chi)
+                    * c_phi
+                    + ((theta_d
+                        * (l
+                            * (delta_d * (2.0 * (m24_1 - m24_0)) - theta_d * s_chi_s_psi)
+                            + 2.0 * rq2_3_3) + l_dd * s_chi_s_psi) * c_theta
+                        + ((r1_18 * c_delta - 2.0 * rq1_3_1) * c_psi + rq1_3_2 * s_psi)
+                            * s_theta) * s_phi) + mq3_2_3_0 * q_dd[2]
+                + mq3_2_4_0 * q_dd[3],
+            ((rq3_3_0 - y_s_dd + rq3_3_1) * s_theta - r1_16 * l + rq3_3_2 * c_theta)
+                * m_p_l + mq3_1_3_0 * q_dd[0] + mq3_2_3_0 * q_dd[1],
+            (2.0 * theta_d * (1.0 - 2.0 * m44_0) * delta_d_l
+                + (rq3_4_2 - 4.0 * l_d * delta_d_c_theta + rq3_4_3) * s_theta) * m_p_l
+                + mq3_1_4_0 * q_dd[0] + mq3_2_4_0 * q_dd[1]
+                + -2.0 * s_theta * l2_m_p_c_theta * q_dd[3],
+            m_p
+                * (2.0 * (rq1_4_0 * delta_d_l + l_d * m14_2) * theta_d_s_theta
+                    + (delta_d * (m14_2 * delta_d_l + 2.0 * rq1_3_0) + m14_2 * theta_d2_l
+                        - l_dd * m14_2) * c_theta) + mq3_1_4_0 * q_dd[2]
+                + mq4_1_4_0 * q_dd[3],
+            m_p
+                * ((2.0 * r1_14 + r1_20) * s_chi_c_phi
+                    + (2.0 * (l_d * rq2_4_0 - rq2_3_2 * delta_d_l) * theta_d_s_theta
+                        + (delta_d * (rq2_4_0 * delta_d_l + 2.0 * rq2_3_3)
+                            + rq2_4_0 * theta_d2_l + l_dd * m24_2) * c_theta) * s_phi)
+                + mq3_2_4_0 * q_dd[2] + mq4_2_4_0 * q_dd[3],
+            (rq3_4_2 + rq3_4_3) * s_theta_m_p_l + mq3_1_4_0 * q_dd[0]
+                + mq3_2_4_0 * q_dd[1],
+            (r3_34 + r3_43) * c_theta_m_p_l + mq4_1_4_0 * q_dd[0] + mq4_2_4_0 * q_dd[1],
+            0.0,
+            2.0 * (m_p * rqd2_1_0 + m_t * rqd2_1_0),
+            2.0 * (rqd3_1_0 * chi_d_c_psi + psi_d * (-rqd3_1_1 - rqd3_1_2)) * m_p_l,
+            2.0 * (s_chi * c_delta * chi_d_c_psi + psi_d * rq2_4_0) * c_theta_m_p_l,
+            2.0 * (m_p * rqd1_2_2 + m_t * rqd1_2_2),
+            0.0,
+            2.0
+                * ((rqd3_2_0 * s_phi_c_chi + (rq3_2_0 + rqd3_2_1 * c_phi) * s_chi)
+                    * c_theta
+                    + (rqd3_2_2 * c_delta
+                        + (rqd3_2_1 * c_chi_c_phi + (rq3_2_7 + rqd3_2_3 * s_chi) * s_phi)
+                            * s_delta) * s_theta) * m_p_l,
+            2.0
+                * (rqd3_2_2 * s_delta
+                    + (rqd4_2_0 * c_chi_c_phi + (rqd3_2_0 * s_chi - rq3_2_7) * s_phi)
+                        * c_delta) * c_theta_m_p_l,
+            2.0 * m_p * (l * (rqd1_3_0 + rqd1_3_3) + l_d * m13_3),
+            2.0 * m_p * (l * (rqd2_3_1 + rqd2_3_7) + l_d * m23_7),
+            b + 2.0 * l_d * m_p_l,
+            -2.0 * rqd3_4_0,
+            2.0 * m_p
+                * (l * (m13_2 * delta_d_c_theta + m14_2 * theta_d_s_theta)
+                    - m14_2 * l_d_c_theta),
+            2.0 * m_p
+                * (l
+                    * ((rq2_3_2 * delta_d_c_theta + rq2_4_0 * theta_d_s_theta) * s_phi
+                        - (s_delta * delta_d_c_theta + c_delta * theta_d_s_theta)
+                            * s_chi_c_phi) + m24_4 * l_d_c_theta),
+            2.0 * rqd3_4_0,
+            b + 2.0 * r2_11 * c_theta_m_p_l,
+            -1.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            -1.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            psi_d * (2.0 * (rs1_4_0 + phi_d * (-rs1_4_1 - rs1_4_2))) + psi_dd * rs1_4_5
+                + (chi_d
+                    * (rq1_2_2 * y_c_phi
+                        + (h * (m11_0 * chi_d_s_psi - 2.0 * phi_d * m11_0)
+                            + 2.0 * y_d * m22_0) * s_phi) + chi_dd * rs1_4_6) * c_psi,
+            m_p
+                * (rs2_4_0 - 2.0 * rs2_4_1
+                    + ((g + z_dd + 2.0 * r2_17 + rs2_4_2 + r2_21) * c_psi - r2_15
+                        - psi_d * (2.0 * (x_d + r2_16)) + (r1_40 + r1_43) * s_psi)
+                        * c_phi
+                    + (rs2_4_3 - 2.0 * rs2_4_4 + r1_39 * s_chi + rs1_5_2 * c_chi)
+                        * s_phi)
+                + m_t
+                    * (rs2_4_0 - 2.0 * rs2_4_1
+                        + (psi_d * (2.0 * (-x_d - r2_16)) - r2_15
+                            + (g + z_dd + rs2_4_2) * c_psi + r2_26) * c_phi
+                        + (rs2_4_3 - 2.0 * rs2_4_4 + r2_22 - r2_23) * s_phi)
+                + ms4_2_3_0 * q_dd[2] + ms4_2_4_0 * q_dd[3],
+            ((rs3_4_2 * s_chi + rs3_4_3 * c_chi) * c_theta
+                + (rs3_4_4 * c_delta
+                    + (rs3_4_2 * c_chi
+                        + ((h * rq4_2_0 + r2_6) * s_phi
+                            + (r3_37 + chi_d * r3_35 + r3_38) * c_phi) * s_chi)
+                        * s_delta) * s_theta) * m_p_l + ms4_2_3_0 * q_dd[1],
+            (rs3_4_4 * s_delta
+                + (((h * rq3_2_3 + y * rq4_2_1 - 2.0 * rs3_4_1) * c_phi
+                    + (h * rq3_2_5 + y * rq3_2_3 + 2.0 * y_d * rqd3_2_1) * s_phi) * c_chi
+                    + rs3_4_3 * s_chi) * c_delta) * c_theta_m_p_l + ms4_2_4_0 * q_dd[1],
+            r1_24 * rs1_4_6
+                + (m_p * (2.0 * r1_14 - g - z_dd - 2.0 * rs1_5_0 + r1_20)
+                    - m_g * (g + z_dd + 2.0 * r1_24 * h_c_phi_c_psi)
+                    - m_t * (g + z_dd + 2.0 * rs1_5_0)) * c_psi
+                + (m_g
+                    * (h * (-2.0 * phi_d * chi_d_c_phi - r1_23) + 2.0 * r1_25 - r1_26
+                        - r1_27)
+                    + m_p * (rs1_5_1 + r4_4 + r2_12 * c_chi + rs1_5_2 * s_chi)
+                    + m_t * (rs1_5_1 + r4_4 - r1_26 - r1_27)) * s_psi
+                + ms5_1_3_0 * q_dd[2] + ms5_1_4_0 * q_dd[3],
+            chi_d
+                * (2.0
+                    * (t_c_psi * y_phi_d
+                        + (-x_d * t_s_psi
+                            - psi_d * (h_c_phi * t_s_psi + m22_0 * x_c_psi)) * c_phi))
+                + chi_dd * (c_psi * h_t - t_c_phi * x_s_psi)
+                + (m_p
+                    * (r3_14
+                        + (2.0 * r1_14 - g - z_dd - 2.0 * chi_d * psi_d_y_c_phi + r1_20)
+                            * s_psi + (r1_40 - 2.0 * r1_24 * rs2_5_0 + r1_43) * c_psi)
+                    + m_t
+                        * (chi_d
+                            * (chi_d * (x + (2.0 * (-r1_29 - r1_30)) * c_psi)
+                                - 2.0 * y_c_phi * psi_d_s_psi) + (-g - z_dd) * s_psi
+                            + r2_25 * c_psi)) * s_phi + ms5_2_3_0 * q_dd[2]
+                + ms5_2_4_0 * q_dd[3],
+            ((rs3_5_3 * c_chi + rs3_5_4 * s_chi) * c_theta
+                + (rs3_5_5 * c_delta
+                    + ((chi_d * (2.0 * (rs3_5_1 + rs3_5_7)) + chi_dd * rs3_5_8) * s_chi
+                        + rs3_5_4 * c_chi) * s_delta) * s_theta) * m_p_l
+                + ms5_1_3_0 * q_dd[0] + ms5_2_3_0 * q_dd[1],
+            (rs3_5_5 * s_delta
+                + (rs3_5_3 * s_chi + (r3_15 * s_psi + r4_6 * c_psi) * c_chi) * c_delta)
+                * c_theta_m_p_l + ms5_1_4_0 * q_dd[0] + ms5_2_4_0 * q_dd[1],
+            (m_g * rs1_6_0 + m_p * (r2_13 + r2_14) + m_t * rs1_6_0) * c_psi
+                + ms6_1_3_0 * q_dd[2] + ms6_1_4_0 * q_dd[3],
+            m_p
+                * ((r2_12 * s_phi_s_psi + rs1_5_2 * c_phi) * s_chi
+                    + (r2_12 * c_phi + r1_42 * s_phi_s_psi) * c_chi)
+                + m_t * (x_s_dd * rs2_6_0 + y_s_dd * m23_2) + ms6_2_3_0 * q_dd[2]
+                + ms6_2_4_0 * q_dd[3],
+            ((r3_40 + r3_41) * c_theta + (rq3_3_0 + rq3_3_1) * s_delta_s_theta) * m_p_l
+                + ms6_1_3_0 * q_dd[0] + ms6_2_3_0 * q_dd[1],
+            (r3_12 + r3_25) * m_p_l_c_delta_c_theta + ms6_1_4_0 * q_dd[0]
+                + ms6_2_4_0 * q_dd[1],
+            m_p * (r1_16 * p40 + theta_d * (2.0 * rqd1_3_0 + rqd1_3_3))
+                + ms7_1_3_0 * q_dd[2] + ms7_1_4_0 * q_dd[3],
+            m_p * (r1_16 * p54 + theta_d * (2.0 * rqd2_3_1 + rqd2_3_7))
+                + ms7_2_3_0 * q_dd[2] + ms7_2_4_0 * q_dd[3],
+            m_p * (2.0 * r3_0 + r3_26 + rq3_3_2 * s_theta) + ms7_1_3_0 * q_dd[0]
+                + ms7_2_3_0 * q_dd[1] + 2.0 * m_p_l * q_dd[2],
+            (2.0 * delta_d * (r1_12 - 2.0 * r1_11) + r4_0 + r4_8) * m_p_c_theta
+                + ms7_1_4_0 * q_dd[0] + ms7_2_4_0 * q_dd[1]
+                + 2.0 * c_theta2_m_p_l * q_dd[3],
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            2.0
+                * (h * (m11_0 * chi_d_c_phi_c_psi - m11_0 * psi_d_s_phi)
+                    + y * (m_p * rsd1_4_0 + m_t * rsd1_4_0)),
+            2.0 * y * (m_p * rqd3_2_0 + m_t * rqd3_2_0),
+            2.0
+                * ((rsd3_4_0 * c_chi + rsd3_4_3 * s_chi) * c_theta
+                    + (rsd3_4_4 * c_delta
+                        + ((rqd3_2_3 * y_c_phi + (y_d + h * rqd3_2_0) * s_phi) * s_chi
+                            + rsd3_4_3 * c_chi) * s_delta) * s_theta) * m_p_l,
+            2.0
+                * (rsd3_4_4 * s_delta
+                    + (rsd3_4_0 * s_chi + (rsd3_6_0 * s_phi + rsd3_6_3 * c_phi) * c_chi)
+                        * c_delta) * c_theta_m_p_l,
+            2.0 * (y_d * t_s_phi - m11_0 * x_psi_d + phi_d * rs1_4_5),
+            2.0
+                * ((c_phi_c_psi * h_t - rsd2_5_0) * chi_d_c_phi
+                    + (m_p * rsd2_5_1 + m_t * rsd2_5_1) * s_phi),
+            2.0
+                * ((c_chi * chi_d_t + rsd3_5_0 * s_chi) * c_theta
+                    + ((chi_d * rs3_5_8 * s_chi + rsd3_5_0 * c_chi) * s_delta
+                        + rsd3_5_1 * c_delta) * s_theta) * m_p_l,
+            2.0
+                * ((s_chi * chi_d_t + (rs3_5_1 + rs3_5_7) * c_chi) * c_delta
+                    + rsd3_5_1 * s_delta) * c_theta_m_p_l,
+            2.0
+                * (chi_d * (-m11_0 * x_c_psi - rs1_4_6 * s_psi) - rs1_4_0
+                    + phi_d * rs1_4_6) * c_psi,
+            2.0
+                * (y * (m_p * rqd3_2_1 + m_t * rqd3_2_1) - t_c_phi * x_psi_d_s_psi
+                    + ((m22_0 * psi_d_h_c_phi + x_d * m22_0) * c_phi
+                        + (t_c_phi * y_psi_d
+                            + chi_d * ((m22_0 * h_c_phi + rs1_4_2) * c_psi - rsd2_5_0))
+                            * s_phi) * c_psi),
+            2.0
+                * ((rsd3_6_1 * c_chi + rsd3_6_2 * s_chi) * c_theta
+                    + ((r3_1 - r2_8 + rsd3_4_1 * c_phi + rsd3_6_3 * s_phi) * s_chi
+                        + rsd3_6_2 * c_chi) * s_delta_s_theta) * m_p_l,
+            2.0 * (rsd3_6_1 * s_chi + (r1_28 + chi_d * rs2_5_0 + r4_2) * c_chi)
+                * m_p_l_c_delta_c_theta,
+            2.0 * m_p * (theta_d * m13_3 - m14_2 * delta_d_c_theta),
+            2.0 * m_p * (m24_4 * delta_d_c_theta + theta_d * m23_7),
+            2.0 * theta_d * m_p_l,
+            2.0 * delta_d * c_theta2_m_p_l,
+            m11_0 * c_chi * c_psi,
+            m_p * m23_2 + m_t * m23_2,
+            m_p_l * s_delta_s_theta,
+            -m_p_l_c_delta_c_theta,
+            m11_0 * s_chi_c_psi,
+            m_p * m23_6 + m_t * m23_6,
+            c_theta_m_p_l,
+            0.0,
+            -m11_0 * s_psi,
+            s_phi * t_c_psi,
+            c_delta * s_theta_m_p_l,
+            m_p_l * s_delta_c_theta,
+            0.0,
+            -h_t,
+            ((h * rs2_6_0 + y * rsdd3_4_0) * c_theta
+                + ((h * (m23_0 - m23_1) + rsdd3_4_4) * s_delta + r4_3 * c_delta_c_psi)
+                    * s_theta) * m_p_l,
+            ((h * m23_2 - rsdd3_4_4) * c_delta + r4_3 * s_delta_c_psi) * c_theta_m_p_l,
+            rs1_4_6,
+            -s_phi * x_t,
+            (r2_24 * s_chi_c_theta
+                + (r2_24 * s_delta_c_chi - rs2_5_0 * c_delta) * s_theta) * m_p_l,
+            (rs3_5_8 * c_delta_c_chi + r1_31 * s_delta) * c_theta_m_p_l,
+            (rs1_4_3 - rs1_4_4) * c_psi,
+            s_psi * h_t + c_phi_c_psi * x_t,
+            ((r1_35 * s_chi + rs2_5_0 * c_chi) * c_theta
+                + (r1_35 * c_chi + r1_31 * s_chi) * s_delta_s_theta) * m_p_l,
+            (r4_3 * c_chi + rs2_5_0 * s_chi) * m_p_l_c_delta_c_theta,
+            m_p * (rq1_4_0 * c_theta + rqd1_3_1),
+            m_p * (((rqd2_3_3 - rqd2_3_2) * s_psi - rqd2_3_4) * s_phi + rqd2_3_5),
+            0.0,
+            0.0,
+        ],
+    );
+    if let Some(linearization) = crate::common::linearize_columns(&factor, q_dd, dr) {
+        return Ok(linearization);
+    }
+    Err(
+        crate::common::linearization_error(
+            jacobians_static(p, q, q_d, s, u),
+            MODEL,
+            SINGULAR,
+        ),
+    )
 }
 /** The accelerations q'' = (x, y, theta, delta)'' solving `M q'' = f - c`.
 
@@ -2380,7 +3342,17 @@ pub fn accelerations(
     let rhs = generalized_forces(p, q_d, u) - c;
     crate::common::solve_mass_matrix(m, rhs, MODEL, SINGULAR)
 }
-/// The linearization about the state (q, q') with the prescribed motions and inputs as given: x = (q, q'), x' = A x + B u + E0 s + E1 s' + E2 s'' to first order in the deviations (see [`crate::Linearization`]); the derivatives are those of [`jacobians`], the accelerations solve M q'' = f - c.
+/// The partial derivatives of the residual `M q'' + c - f` as [`crate::Jacobians`], for the [`crate::Model`] interface: the values of [`jacobians_static`].
+pub fn jacobians(
+    p: &Params,
+    q: &Vector4<f64>,
+    q_d: &Vector4<f64>,
+    s: &Prescribed,
+    u: &Inputs,
+) -> crate::Jacobians {
+    jacobians_static(p, q, q_d, s, u).into()
+}
+/// The linearization about the state (q, q') with the prescribed motions and inputs as given: x = (q, q'), x' = A x + B u + E0 s + E1 s' + E2 s'' to first order in the deviations (see [`crate::Linearization`]), assembled from [`linearization_static`].
 pub fn linearization(
     p: &Params,
     q: &Vector4<f64>,
@@ -2388,88 +3360,7 @@ pub fn linearization(
     s: &Prescribed,
     u: &Inputs,
 ) -> Result<crate::Linearization, EomError> {
-    crate::common::check_finite(
-        &[
-            "m_g",
-            "m_t",
-            "m_p",
-            "h",
-            "g",
-            "b",
-            "x",
-            "x_d",
-            "y",
-            "y_d",
-            "theta",
-            "theta_d",
-            "delta",
-            "delta_d",
-            "x_s",
-            "x_s_d",
-            "x_s_dd",
-            "y_s",
-            "y_s_d",
-            "y_s_dd",
-            "z",
-            "z_d",
-            "z_dd",
-            "phi",
-            "phi_d",
-            "phi_dd",
-            "psi",
-            "psi_d",
-            "psi_dd",
-            "chi",
-            "chi_d",
-            "chi_dd",
-            "l",
-            "l_d",
-            "l_dd",
-            "f_x",
-            "f_y",
-        ],
-        [
-            p.m_g,
-            p.m_t,
-            p.m_p,
-            p.h,
-            p.g,
-            p.b,
-            q[0],
-            q_d[0],
-            q[1],
-            q_d[1],
-            q[2],
-            q_d[2],
-            q[3],
-            q_d[3],
-            s.x_s,
-            s.x_s_d,
-            s.x_s_dd,
-            s.y_s,
-            s.y_s_d,
-            s.y_s_dd,
-            s.z,
-            s.z_d,
-            s.z_dd,
-            s.phi,
-            s.phi_d,
-            s.phi_dd,
-            s.psi,
-            s.psi_d,
-            s.psi_dd,
-            s.chi,
-            s.chi_d,
-            s.chi_dd,
-            s.l,
-            s.l_d,
-            s.l_dd,
-            u.f_x,
-            u.f_y,
-        ],
-    )?;
-    let j = jacobians(p, q, q_d, s, u);
-    crate::linearize(&j, &[false; 4], MODEL, SINGULAR)
+    linearization_static(p, q, q_d, s, u).map(crate::Linearization::from)
 }
 #[allow(unused_variables)]
 impl crate::Model for Params {

@@ -22,6 +22,7 @@ mod trig;
 pub use common::{
     EomError, Jacobians, Linearization, Model, Quantity, linearize, solve_mass_matrix_dyn,
 };
+pub use common::{StaticJacobians, StaticLinearization, linearize_static};
 /// The models of this crate, by name.
 pub const MODELS: [&str; 4] = ["crane", "crane_held", "crane6", "crane_gantry"];
 /// The model `name` with its default parameters, behind the one interface of
