@@ -33,16 +33,11 @@ pub fn cart_pendulum() -> System {
     // Kinematics: the deck pitched by psi about y and lifted by z; the pendulum hangs from
     // the cart, its angle measured from the vertical.
     let (sp, cp) = (psi.q.sin(), psi.q.cos());
+    #[rustfmt::skip]
     let pitch = Matrix3::new(
-        cp,
-        Expr::ZERO,
-        sp,
-        Expr::ZERO,
-        Expr::ONE,
-        Expr::ZERO,
-        -sp,
-        Expr::ZERO,
-        cp,
+        cp,         Expr::ZERO, sp,
+        Expr::ZERO, Expr::ONE,  Expr::ZERO,
+        -sp,        Expr::ZERO, cp,
     );
     let cart = pitch * Vector3::new(x.q, Expr::ZERO, Expr::ZERO)
         + Vector3::new(Expr::ZERO, Expr::ZERO, z.q);

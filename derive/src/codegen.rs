@@ -1240,7 +1240,7 @@ fn module_tokens(
     let mut names = ctx.names();
     let args = ctx.arg_names(&mut names);
     let arg = |a: Arg| format_ident!("{}", args[&a]);
-    let input_checks = ctx.input_checks(&args, false);
+    let input_checks = ctx.input_checks(&args, true);
     let mut param_checks: Vec<TokenStream> = Vec::new();
     let mut param_check_names: Vec<String> = Vec::new();
     for par in &sys.parameters {

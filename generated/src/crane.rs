@@ -1435,7 +1435,7 @@ pub fn accelerations(
     s: &Prescribed,
     u: &Inputs,
 ) -> Result<Vector3<f64>, EomError> {
-    crate::common::check_finite(
+    crate::common::check_finite_inline(
         &[
             "m_t",
             "m_p",

@@ -3258,7 +3258,7 @@ pub fn accelerations(
     s: &Prescribed,
     u: &Inputs,
 ) -> Result<Vector4<f64>, EomError> {
-    crate::common::check_finite(
+    crate::common::check_finite_inline(
         &[
             "m_g",
             "m_t",

@@ -1130,7 +1130,7 @@ pub fn accelerations(
     q_d: &Vector2<f64>,
     s: &Prescribed,
 ) -> Result<Vector2<f64>, EomError> {
-    crate::common::check_finite(
+    crate::common::check_finite_inline(
         &[
             "m_t",
             "m_p",
