@@ -33,7 +33,8 @@
 //! # wamit = "semisub" # or, instead of rao: the prefix of WAMIT's coefficient files
 //! #                   # semisub.1, .3, .hst, .frc (.out or .gdf), the RAOs solved from them
 //! motions = "all"     # the ship motions that drive the crane: "all" six (what the model
-//!                     # prescribes of them) or "paper" (heave, roll, pitch only)
+//!                     # prescribes of them), "paper" (heave, roll, pitch only) or "none"
+//!                     # (the ship still: calm water)
 //!
 //! [sea]
 //! hs = 0.88           # significant wave height H_1/3, m (sea state 3)
@@ -59,6 +60,29 @@
 //!
 //! [output]
 //! interval = 0.1      # s between rows of the time series (a multiple of step)
+//!
+//! [control]           # the drives: an input f_<name> drives the coordinate <name>
+//! mode = "none"       # "none" ([trolley] decides), "held" (every drive braked), "pd" (a
+//!                     # travel servo on each drive), "lqr" (from the emitted linearization)
+//! sway_max = 1.0      # lqr: largest acceptable sway angle, deg (Bryson's rule)
+//! travel_max = 0.5    # lqr: largest acceptable travel of a drive, m
+//! speed_max = 0.5     # lqr: largest acceptable drive speed, m/s
+//! force_g = 0.15      # drive force limit (and its Bryson weight): this many g times the
+//!                     # drive's moving mass (its entry of the mass matrix at rest)
+//! travel_limit = 1.0  # the drives push no further than this from where they start, m
+//! servo_frequency = 1.0 # pd: natural frequency of the travel servo, rad/s (damping 0.7)
+//! feedforward = "none" # lqr: ship-motion feedforward, "none", "exact" (the true motion),
+//!                     # "measured" (sampled, its rates and accelerations smoothed)
+//! sample_interval = 0.05 # measured: sampling interval of the ship motion, s
+//!
+//! [control.move]      # a point-to-point move of one drive (pd or lqr)
+//! coordinate = "y"    # the driven coordinate; no move without it
+//! distance = 10.0     # m
+//! duration = 20.0     # s, the whole move, the shaper's delay included
+//! ramp = 2.0          # s of acceleration of the trapezoid
+//! start = 10.0        # s
+//! shaper = "none"     # or "zv": zero vibration on the sway mode (pendulum frequency under
+//!                     # pd, the closed loop's sway mode under lqr)
 //! ```
 //! Unknown keys are errors, and so is every value out of its range; the message names the key.
 
@@ -82,6 +106,7 @@ pub struct Scenario {
     pub simulation: Simulation,
     pub initial: Initial,
     pub output: Output,
+    pub control: Control,
 }
 
 /// Crane parameters of Table 1.
@@ -201,6 +226,134 @@ impl Default for Trolley {
     }
 }
 
+/// How the drives are controlled.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum ControlMode {
+    /// No controller of its own: the `[trolley]` table decides (the paper's laws).
+    #[default]
+    None,
+    /// Every driven coordinate held (the drives braked).
+    Held,
+    /// A travel servo on each drive: f = -m w^2 (q - q0) - 1.4 m w q'.
+    Pd,
+    /// LQR from the emitted linearization about the still ship.
+    Lqr,
+}
+
+impl fmt::Display for ControlMode {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Self::None => "none",
+            Self::Held => "held",
+            Self::Pd => "pd",
+            Self::Lqr => "lqr",
+        })
+    }
+}
+
+/// The ship-motion feedforward of the LQR.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Feedforward {
+    #[default]
+    None,
+    /// The true ship motion, its rates and accelerations.
+    Exact,
+    /// The motion sampled every `sample_interval`, its rates and accelerations estimated by
+    /// the Savitzky-Golay smoother (the paper's Section 4).
+    Measured,
+}
+
+impl fmt::Display for Feedforward {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Self::None => "none",
+            Self::Exact => "exact",
+            Self::Measured => "measured",
+        })
+    }
+}
+
+/// The input shaper of a move.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum ShaperName {
+    #[default]
+    None,
+    /// Zero vibration (two impulses) on the sway mode.
+    Zv,
+}
+
+/// A point-to-point move of one drive.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct MoveSettings {
+    /// The driven coordinate that moves; `None`: no move.
+    pub coordinate: Option<String>,
+    pub distance: f64,
+    pub duration: f64,
+    pub ramp: f64,
+    pub start: f64,
+    pub shaper: ShaperName,
+}
+
+impl Default for MoveSettings {
+    fn default() -> Self {
+        Self {
+            coordinate: None,
+            distance: 10.0,
+            duration: 20.0,
+            ramp: 2.0,
+            start: 10.0,
+            shaper: ShaperName::None,
+        }
+    }
+}
+
+/// The `[control]` table.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Control {
+    pub mode: ControlMode,
+    /// Largest acceptable sway angle (deg), for Bryson's weights.
+    pub sway_max: f64,
+    /// Largest acceptable travel of a drive (m).
+    pub travel_max: f64,
+    /// Largest acceptable drive speed (m/s).
+    pub speed_max: f64,
+    /// The force limit of each drive in g times its moving mass.
+    pub force_g: f64,
+    /// How far from its start a drive may push (m).
+    pub travel_limit: f64,
+    /// The travel servo's natural frequency (rad/s).
+    pub servo_frequency: f64,
+    pub feedforward: Feedforward,
+    /// Sampling interval of the measured ship motion (s).
+    pub sample_interval: f64,
+    #[serde(rename = "move")]
+    pub travel: MoveSettings,
+}
+
+impl Default for Control {
+    fn default() -> Self {
+        // 0.15 g: trolley drives are sized for 0.1-0.2 g of the moving mass; 1 m of travel:
+        // the target of station keeping under sway control (the rails are far longer).
+        Self {
+            mode: ControlMode::None,
+            sway_max: 1.0,
+            travel_max: 0.5,
+            speed_max: 0.5,
+            force_g: 0.15,
+            travel_limit: 1.0,
+            servo_frequency: 1.0,
+            feedforward: Feedforward::None,
+            sample_interval: 0.05,
+            travel: MoveSettings::default(),
+        }
+    }
+}
+
 /// Where the RAOs come from.
 #[derive(Clone, Debug, PartialEq, Eq, Default)]
 pub enum RaoSource {
@@ -233,6 +386,9 @@ pub enum ShipMotions {
     /// Heave, roll and pitch only, as in the paper (eq. 4).
     #[serde(rename = "paper")]
     Paper,
+    /// None: the ship is still (calm water), for moves and checks.
+    #[serde(rename = "none")]
+    None,
 }
 
 impl ShipMotions {
@@ -241,6 +397,7 @@ impl ShipMotions {
         match self {
             ShipMotions::All => [true; 6],
             ShipMotions::Paper => [false, false, true, true, true, false],
+            ShipMotions::None => [false; 6],
         }
     }
 }
@@ -511,6 +668,55 @@ impl Scenario {
         check(lim::ANGULAR_RATE, "initial.theta_rate", i.theta_rate)?;
         check(lim::ANGULAR_RATE, "initial.delta_rate", i.delta_rate)?;
         check(lim::SPEED, "initial.y_rate", i.y_rate)?;
+        let k = &self.control;
+        check(lim::CONTROL_ANGLE, "control.sway_max", k.sway_max)?;
+        check(lim::LENGTH, "control.travel_max", k.travel_max)?;
+        check(lim::DRIVE_SPEED, "control.speed_max", k.speed_max)?;
+        check(lim::FORCE_G, "control.force_g", k.force_g)?;
+        check(lim::LENGTH, "control.travel_limit", k.travel_limit)?;
+        check(
+            lim::SERVO_FREQUENCY,
+            "control.servo_frequency",
+            k.servo_frequency,
+        )?;
+        check(
+            lim::SAMPLE_INTERVAL,
+            "control.sample_interval",
+            k.sample_interval,
+        )?;
+        let mv = &k.travel;
+        if mv.coordinate.is_some() {
+            check(lim::POSITION, "control.move.distance", mv.distance)?;
+            check(lim::DURATION, "control.move.duration", mv.duration)?;
+            check(lim::DURATION, "control.move.ramp", mv.ramp)?;
+            check(lim::START, "control.move.start", mv.start)?;
+            if mv.ramp > 0.5 * mv.duration {
+                return Err(err(format!(
+                    "control.move.ramp = {}: longer than half of control.move.duration = {}",
+                    lim::readable(mv.ramp),
+                    lim::readable(mv.duration)
+                )));
+            }
+        }
+        if k.mode != ControlMode::None && self.trolley.mode.is_some() {
+            return Err(err(format!(
+                "control.mode = \"{}\" and trolley.mode are both given: control.mode governs \
+                 every drive, the trolley's too; give one",
+                k.mode
+            )));
+        }
+        if mv.coordinate.is_some() && !matches!(k.mode, ControlMode::Pd | ControlMode::Lqr) {
+            return Err(err(format!(
+                "control.move needs control.mode = \"pd\" or \"lqr\" (it is \"{}\")",
+                k.mode
+            )));
+        }
+        if k.feedforward != Feedforward::None && k.mode != ControlMode::Lqr {
+            return Err(err(format!(
+                "control.feedforward = \"{}\" needs control.mode = \"lqr\" (it is \"{}\")",
+                k.feedforward, k.mode
+            )));
+        }
         let dt = self.output.interval;
         check(lim::OUTPUT_INTERVAL, "output.interval", dt)?;
         if dt > m.duration {

@@ -170,6 +170,14 @@ pub const SMOOTHER_ORDER: Limit = Limit::closed(2.0, 6.0, "the smoother's polyno
 pub const SMOOTHER_HALF_WINDOW: Limit =
     Limit::closed(1.0, 100_000.0, "the smoother's half window (samples)");
 
+/// The largest acceptable sway angle of a control design (deg).
+pub const CONTROL_ANGLE: Limit = Limit::positive(90.0, "a largest acceptable sway angle (deg)");
+/// The largest acceptable drive speed of a control design (m/s).
+pub const DRIVE_SPEED: Limit = Limit::positive(100.0, "a drive speed (m/s)");
+/// A drive's force limit in g times its moving mass.
+pub const FORCE_G: Limit = Limit::positive(10.0, "a drive force limit (g of the moving mass)");
+/// The natural frequency of a travel servo (rad/s).
+pub const SERVO_FREQUENCY: Limit = Limit::positive(100.0, "a servo frequency (rad/s)");
 /// Output rows beyond which a time series is not written (about 2 GB of CSV): raise the
 /// output interval instead.
 pub const MAX_OUTPUT_ROWS: f64 = 1e7;

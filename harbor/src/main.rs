@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 mod cli {
     pub mod common;
+    pub mod control;
     pub mod linear_args;
     pub mod measured;
     pub mod operability;
@@ -49,6 +50,9 @@ enum Command {
     Response(cli::response::Args),
     /// Operability over a wave scatter diagram: time within limits per heading, limiting Hs.
     Operability(cli::operability::Args),
+    /// Anti-sway control in a random sea or a point-to-point move: drives held, servo, LQR
+    /// (from the emitted linearization), ship-motion feedforward, input shaping.
+    Control(cli::control::Args),
     /// The paper's questions asked again: robustness, linear against nonlinear, headings.
     Study(cli::study::Args),
 }
@@ -67,6 +71,7 @@ fn main() -> ExitCode {
         Command::Response(args) => cli::response::run(&args),
         Command::Operability(args) => cli::operability::run(&args),
         Command::Study(args) => cli::study::run(&args),
+        Command::Control(args) => cli::control::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -37,6 +37,8 @@ fn every_example_loads_and_runs() {
         "crane_held",
         "crane6_hoisting",
         "crane6_damping",
+        "crane_gantry_lqr",
+        "crane_gantry_move",
     ] {
         assert!(names.iter().any(|n| n == want), "{want} missing: {names:?}");
     }
@@ -49,6 +51,8 @@ fn every_example_loads_and_runs() {
         assert!(text.starts_with("# "), "{name}: no comment first");
         let model = if name.starts_with("crane6") {
             "crane6"
+        } else if name.starts_with("crane_gantry") {
+            "crane_gantry"
         } else if name == "crane_held" {
             "crane_held"
         } else {
@@ -100,6 +104,19 @@ fn every_example_loads_and_runs() {
                 assert!(sc.crane.damping > 0.0);
                 assert_eq!(sc.simulation.method, MethodName::Dopri5);
                 assert!(j["parameters"]["b"]["value"].as_f64().unwrap() > 0.0);
+            }
+            "crane_gantry_lqr" => {
+                assert_eq!(j["control"]["mode"], "lqr");
+                assert_eq!(j["control"]["feedforward"], "measured");
+                assert!(
+                    col("f_x_N").iter().any(|&f| f != 0.0),
+                    "{name}: no gantry force"
+                );
+            }
+            "crane_gantry_move" => {
+                assert_eq!(j["control"]["move"]["coordinate"], "y");
+                let y = col("y_m");
+                assert!(y[y.len() - 1] > 0.5, "{name}: the trolley did not move");
             }
             other => panic!("{other}: an example this test does not know"),
         }

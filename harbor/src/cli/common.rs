@@ -19,7 +19,8 @@ use std::time::{Duration, Instant};
 pub struct ScenarioArgs {
     /// Scenario TOML file; every key defaults to the paper's case. Examples, one per model
     /// and trolley mode, in harbor/scenarios/: crane_free, crane_trolley_held, crane_pd,
-    /// crane_held, crane6_hoisting, crane6_damping (.toml).
+    /// crane_held, crane6_hoisting, crane6_damping, crane_gantry_lqr, crane_gantry_move
+    /// (.toml).
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
     /// Any key of the scenario as TABLE.KEY=VALUE (repeatable), e.g. --set crane.l=6
@@ -54,7 +55,9 @@ pub struct ScenarioArgs {
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub duration: Option<f64>,
     /// The model of the generated crate: crane (the paper's, 3 ship motions), crane_held
-    /// (trolley braked), crane6 (6 ship motions, hoisting, damping) [default: crane].
+    /// (trolley braked), crane6 (6 ship motions, hoisting, damping), crane_gantry (gantry x
+    /// and trolley y driven; `harbor control` takes it when no model is given) [default:
+    /// crane].
     #[arg(long, value_name = "NAME")]
     pub model: Option<String>,
     /// Trolley: free (f_y = 0), held (braked), pd (a PD law on y) [default: free, or held
@@ -352,16 +355,22 @@ impl ScenarioArgs {
         Ok(sc)
     }
 
-    /// The model, parameters and initial state of `sc` set up ([`scenario::setup`]) with its
-    /// trolley law; errors name the flag, `--set` argument or file that gave the key.
-    pub fn setup(
+    /// The model, parameters and initial state of `sc` set up ([`scenario::setup`]); errors
+    /// name the flag, `--set` argument or file that gave the key.
+    pub fn setup(&self, sc: &Scenario, sea: SeaFlags) -> Result<Setup, String> {
+        scenario::setup(sc).map_err(|e| self.explain(&e, sea))
+    }
+
+    /// The controller of `sc` for `setup` on `motion` ([`scenario::controller`]), errors
+    /// explained as by [`Self::setup`].
+    pub fn controller(
         &self,
         sc: &Scenario,
+        setup: &Setup,
+        motion: &harbor::ship::ShipMotionSource,
         sea: SeaFlags,
-    ) -> Result<(Setup, Box<dyn harbor::control::Controller>), String> {
-        let setup = scenario::setup(sc).map_err(|e| self.explain(&e, sea))?;
-        let controller = scenario::controller(sc, &setup).map_err(|e| self.explain(&e, sea))?;
-        Ok((setup, controller))
+    ) -> Result<Box<dyn harbor::control::Controller>, String> {
+        scenario::controller(sc, setup, motion).map_err(|e| self.explain(&e, sea))
     }
 
     /// `message` about a scenario key, naming where the key's value came from.
@@ -753,6 +762,28 @@ pub fn settings_json(sc: &Scenario, setup: &Setup, vessel: &Vessel) -> serde_jso
             "delta_rate_deg_per_s": i.delta_rate, "y_rate_m_per_s": i.y_rate,
         },
     });
+    let k = &sc.control;
+    if k.mode != harbor::config::ControlMode::None
+        && let Some(o) = out.as_object_mut()
+    {
+        let mv = &k.travel;
+        o.insert(
+            "control".into(),
+            json!({
+                "mode": k.mode.to_string(), "sway_max_deg": k.sway_max,
+                "travel_max_m": k.travel_max, "speed_max_m_per_s": k.speed_max,
+                "force_g": k.force_g, "travel_limit_m": k.travel_limit,
+                "servo_frequency_rad_per_s": k.servo_frequency,
+                "feedforward": k.feedforward.to_string(),
+                "sample_interval_s": k.sample_interval,
+                "move": mv.coordinate.as_ref().map(|c| json!({
+                    "coordinate": c, "distance": mv.distance, "duration_s": mv.duration,
+                    "ramp_s": mv.ramp, "start_s": mv.start,
+                    "shaper": format!("{:?}", mv.shaper).to_lowercase(),
+                })),
+            }),
+        );
+    }
     if let (Some(o), serde_json::Value::Object(int)) = (out.as_object_mut(), integration) {
         o.extend(int);
     }

@@ -171,7 +171,7 @@ fn file_name(p: &Path) -> String {
 pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     check_count(limits::SEEDS, "--seeds", args.seeds)?;
     let base = args.scenario.scenario()?;
-    let (setup, _) = args.scenario.setup(&base, SeaFlags::default())?;
+    let setup = args.scenario.setup(&base, SeaFlags::default())?;
     let seeds: Vec<u64> = (1..=args.seeds).collect();
     let progress = Progress::runs("paper", (SEAS.len() * seeds.len()) as u64)?;
     progress.stage(Some("preparing the vessel"));

@@ -30,12 +30,13 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
         seed: args.seed,
     };
     let sc = args.scenario.scenario_with(sea)?;
-    let (setup, controller) = args.scenario.setup(&sc, sea)?;
+    let setup = args.scenario.setup(&sc, sea)?;
     let progress = Progress::fraction("simulate")?;
     progress.stage(Some("preparing the vessel"));
     let vessel = args.scenario.vessel(&sc)?;
     progress.stage(None);
     let motion = scenario::ship_motion(&sc, &vessel)?;
+    let controller = args.scenario.controller(&sc, &setup, &motion, sea)?;
     output::ensure_dir(&args.out)?;
     let csv_path = args.out.join("timeseries.csv");
     let file = std::fs::File::create(&csv_path)

@@ -156,6 +156,7 @@ fn motions_name(m: ShipMotions) -> &'static str {
     match m {
         ShipMotions::Paper => "3",
         ShipMotions::All => "6",
+        ShipMotions::None => "0",
     }
 }
 

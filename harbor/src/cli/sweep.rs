@@ -56,7 +56,7 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     }
     check_count(limits::SEEDS, "--seeds", args.seeds)?;
     let base = args.scenario.scenario()?;
-    let (setup, _) = args.scenario.setup(&base, SeaFlags::default())?;
+    let setup = args.scenario.setup(&base, SeaFlags::default())?;
     let headings = headings(step);
     let decimals = time_decimals(step);
     let jobs: Vec<(usize, u64)> = (0..headings.len())

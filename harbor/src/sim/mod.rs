@@ -1,6 +1,7 @@
 //! Simulation of the crane on the moving ship: integrators, the plant (any generated model
 //! behind one interface), hoisting, scenario runs, statistics.
 
+pub mod control;
 pub mod hoist;
 pub mod input;
 pub mod linearize;

@@ -8,7 +8,7 @@ use super::input::{Direct, Stepped};
 use super::ode::{self, Method};
 use super::plant::{Plant, ROPE_LENGTH};
 use super::run::{Options, Record, RunError};
-use crate::config::{HoistProfile, MethodName, RaoSource, Scenario, TrolleyMode};
+use crate::config::{ControlMode, HoistProfile, MethodName, RaoSource, Scenario, TrolleyMode};
 use crate::control::{Controller, DriveLimits, Off, Pd, PdTerm};
 use crate::sea::{SeaSpec, Spectrum, WaveField};
 use crate::ship::{BuiltinVessel, RaoTable, ShipMotionSource, Vessel};
@@ -149,6 +149,11 @@ pub fn setup(sc: &Scenario) -> Result<Setup, String> {
     {
         held[i] = true;
     }
+    if sc.control.mode == ControlMode::Held {
+        for (_, c) in super::control::drive_pairs(&*model)? {
+            held[c] = true;
+        }
+    }
     let mut x0 = vec![0.0; 2 * n];
     let i = &sc.initial;
     for (k, q) in coords.iter().enumerate() {
@@ -171,11 +176,29 @@ pub fn setup(sc: &Scenario) -> Result<Setup, String> {
     })
 }
 
-/// The scenario's trolley law as a controller: no force, or the PD law on y.
-pub fn controller(sc: &Scenario, setup: &Setup) -> Result<Box<dyn Controller>, String> {
+/// The scenario's controller on the ship motion `motion`: the `[control]` table's (held
+/// drives, the travel servo, the LQR, see [`super::control`]), or else the trolley law: no
+/// force, or the PD law on y.
+pub fn controller(
+    sc: &Scenario,
+    setup: &Setup,
+    motion: &ShipMotionSource,
+) -> Result<Box<dyn Controller>, String> {
     let m = &*setup.model;
     let (n, nu) = (m.coordinates().len(), m.inputs().len());
     let names: Vec<&str> = m.inputs().iter().map(|q| q.name).collect();
+    match sc.control.mode {
+        ControlMode::None => {}
+        ControlMode::Held => {
+            return Ok(Box::new(Off {
+                inputs: nu,
+                states: 2 * n,
+            }));
+        }
+        ControlMode::Pd | ControlMode::Lqr => {
+            return super::control::controller(sc, setup, motion);
+        }
+    }
     match setup.trolley {
         TrolleyMode::Free | TrolleyMode::Held => Ok(Box::new(Off {
             inputs: nu,
@@ -215,7 +238,7 @@ pub fn run_on(
     opts: Options<'_>,
 ) -> Result<Record, RunError> {
     let setup = setup(sc).map_err(RunError::setup)?;
-    let controller = controller(sc, &setup).map_err(RunError::setup)?;
+    let controller = controller(sc, &setup, motion).map_err(RunError::setup)?;
     run_setup(sc, &setup, controller, motion, opts)
 }
 
