@@ -110,7 +110,7 @@ fn main() {
     );
     let mut analysis = Vec::new();
     for (name, model, spec) in [
-        ("3 coordinates (crane)", &crane, &crane_spec),
+        ("3 coordinates (crane6)", &crane, &crane_spec),
         ("6 coordinates (chain)", &chain, &chain_spec),
     ] {
         let grid = study_grid(model, &spec.grid).expect("grid");
