@@ -543,7 +543,7 @@ fn shared_bindings_and_results(
             out.ops.plus(own);
             scope.names.insert(n, name);
         }
-        let (tokens, _) = tokens_of(e, scope, false);
+        let (tokens, _) = result_tokens(e, scope);
         out.lets.extend(scope.take_pending());
         results.push(tokens);
         if !scope.contains_key(&e) {
@@ -893,6 +893,23 @@ fn rational_tokens(q: Rational) -> (TokenStream, Prec) {
         let (n, d) = (float_literal(q.numer() as f64), float_literal(d as f64));
         (quote! { (#n / #d) }, 2)
     }
+}
+
+/// Tokens of an output `e`, which stands alone (a return value, an array entry, the left
+/// factor or a term of a sum in the code that uses it): a positive fraction is written
+/// `1.0 / 3.0`, without the parentheses it needs as an operand (rustc warns about them).
+fn result_tokens(e: Expr, names: &Bindings) -> (TokenStream, Prec) {
+    if let Node::Num(q) = &*e.node()
+        && !q.is_negative()
+        && names.get(&e).is_none()
+    {
+        let d = q.denom();
+        if !q.is_integer() && d & (d - 1) != 0 {
+            let (n, d) = (float_literal(q.numer() as f64), float_literal(d as f64));
+            return (quote! { #n / #d }, 1);
+        }
+    }
+    tokens_of(e, names, false)
 }
 
 /// Tokens of `e`: a bound node is written by its name unless `expand_self` (the binding's

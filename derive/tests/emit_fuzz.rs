@@ -680,12 +680,20 @@ fn build(name: &str, drawn: Vec<Drawn>, rng: &mut Rng) -> Built {
         ])
         .arg(dir.join("Cargo.toml"))
         .env("CARGO_TARGET_DIR", tmp.join("emit-target"))
-        .status()
+        .output()
         .expect("cargo runs");
     let build_seconds = t.elapsed().as_secs_f64();
+    let stderr = String::from_utf8_lossy(&status.stderr);
     assert!(
-        status.success(),
-        "the emitted crate does not build: {status}"
+        status.status.success(),
+        "the emitted crate does not build: {}\n{stderr}",
+        status.status
+    );
+    // Emitted code is read in reviews and built in users' crates, some with -D warnings:
+    // rustc has nothing to say about it (cargo replays the warnings of a cached build).
+    assert!(
+        !stderr.contains("warning"),
+        "rustc warns about the emitted crate:\n{stderr}"
     );
     let mut points = Vec::new();
     let mut input = String::new();
