@@ -883,16 +883,22 @@ pub fn float_literal(v: f64) -> TokenStream {
     }
 }
 
-/// A positive rational as tokens: `2.0`, `0.5`, `(1.0 / 3.0)`.
-fn rational_tokens(q: Rational) -> (TokenStream, Prec) {
+/// A positive rational as tokens that stand alone: `2.0`, `0.5`, `1.0 / 3.0`.
+fn bare_rational_tokens(q: Rational) -> (TokenStream, Prec) {
     let d = q.denom();
     let binary = d & (d - 1) == 0;
     if q.is_integer() || binary {
         (float_literal(q.to_f64()), 2)
     } else {
         let (n, d) = (float_literal(q.numer() as f64), float_literal(d as f64));
-        (quote! { (#n / #d) }, 2)
+        (quote! { #n / #d }, 1)
     }
+}
+
+/// A positive rational as an operand: `2.0`, `0.5`, `(1.0 / 3.0)`.
+fn rational_tokens(q: Rational) -> (TokenStream, Prec) {
+    let (t, p) = bare_rational_tokens(q);
+    (paren(t, p, 2), 2)
 }
 
 /// Tokens of an output `e`, which stands alone (a return value, an array entry, the left
@@ -903,11 +909,7 @@ fn result_tokens(e: Expr, names: &Bindings) -> (TokenStream, Prec) {
         && !q.is_negative()
         && names.get(&e).is_none()
     {
-        let d = q.denom();
-        if !q.is_integer() && d & (d - 1) != 0 {
-            let (n, d) = (float_literal(q.numer() as f64), float_literal(d as f64));
-            return (quote! { #n / #d }, 1);
-        }
+        return bare_rational_tokens(*q);
     }
     tokens_of(e, names, false)
 }

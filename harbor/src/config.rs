@@ -285,6 +285,15 @@ pub enum ShaperName {
     Zv,
 }
 
+impl fmt::Display for ShaperName {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Self::None => "none",
+            Self::Zv => "zv",
+        })
+    }
+}
+
 /// A point-to-point move of one drive.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]

@@ -111,20 +111,12 @@ fn the_lqr_is_designed_from_the_emitted_linearization() {
     // What each drive moves: the gantry with everything on it, the trolley with the load.
     assert!((d.drives[0].mass - (40000.0 + 6000.0 + 20000.0)).abs() < 1e-6);
     assert!((d.drives[1].mass - (6000.0 + 20000.0)).abs() < 1e-6);
-    assert!(d.min_damping() > 0.3, "closed loop {:?}", d.closed_loop);
-}
-
-trait MinDamping {
-    fn min_damping(&self) -> f64;
-}
-
-impl MinDamping for control::Design {
-    fn min_damping(&self) -> f64 {
-        self.closed_loop
-            .iter()
-            .map(|m| m.damping_ratio)
-            .fold(f64::INFINITY, f64::min)
-    }
+    let lqr = d.lqr.as_ref().expect("an LQR design");
+    assert!(
+        lqr.min_damping_ratio() > 0.3,
+        "closed loop {:?}",
+        d.closed_loop
+    );
 }
 
 #[test]

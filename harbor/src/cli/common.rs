@@ -779,7 +779,7 @@ pub fn settings_json(sc: &Scenario, setup: &Setup, vessel: &Vessel) -> serde_jso
                 "move": mv.coordinate.as_ref().map(|c| json!({
                     "coordinate": c, "distance": mv.distance, "duration_s": mv.duration,
                     "ramp_s": mv.ramp, "start_s": mv.start,
-                    "shaper": format!("{:?}", mv.shaper).to_lowercase(),
+                    "shaper": mv.shaper.to_string(),
                 })),
             }),
         );

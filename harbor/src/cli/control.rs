@@ -58,64 +58,63 @@ struct Case {
     shaper: ShaperName,
 }
 
+const fn case(
+    label: &'static str,
+    mode: ControlMode,
+    feedforward: Feedforward,
+    shaper: ShaperName,
+) -> Case {
+    Case {
+        label,
+        mode,
+        feedforward,
+        shaper,
+    }
+}
+
 const SEA_CASES: [Case; 5] = [
-    Case {
-        label: "held",
-        mode: ControlMode::Held,
-        feedforward: Feedforward::None,
-        shaper: ShaperName::None,
-    },
-    Case {
-        label: "pd",
-        mode: ControlMode::Pd,
-        feedforward: Feedforward::None,
-        shaper: ShaperName::None,
-    },
-    Case {
-        label: "lqr",
-        mode: ControlMode::Lqr,
-        feedforward: Feedforward::None,
-        shaper: ShaperName::None,
-    },
-    Case {
-        label: "lqr + ff exact",
-        mode: ControlMode::Lqr,
-        feedforward: Feedforward::Exact,
-        shaper: ShaperName::None,
-    },
-    Case {
-        label: "lqr + ff measured",
-        mode: ControlMode::Lqr,
-        feedforward: Feedforward::Measured,
-        shaper: ShaperName::None,
-    },
+    case(
+        "held",
+        ControlMode::Held,
+        Feedforward::None,
+        ShaperName::None,
+    ),
+    case("pd", ControlMode::Pd, Feedforward::None, ShaperName::None),
+    case("lqr", ControlMode::Lqr, Feedforward::None, ShaperName::None),
+    case(
+        "lqr + ff exact",
+        ControlMode::Lqr,
+        Feedforward::Exact,
+        ShaperName::None,
+    ),
+    case(
+        "lqr + ff measured",
+        ControlMode::Lqr,
+        Feedforward::Measured,
+        ShaperName::None,
+    ),
 ];
 
+/// Indices in [`SEA_CASES`]: the figures compare the held drives with the LQR.
+const HELD: usize = 0;
+const PD: usize = 1;
+const LQR: usize = 2;
+
 const MOVE_CASES: [Case; 4] = [
-    Case {
-        label: "pd",
-        mode: ControlMode::Pd,
-        feedforward: Feedforward::None,
-        shaper: ShaperName::None,
-    },
-    Case {
-        label: "pd + zv",
-        mode: ControlMode::Pd,
-        feedforward: Feedforward::None,
-        shaper: ShaperName::Zv,
-    },
-    Case {
-        label: "lqr",
-        mode: ControlMode::Lqr,
-        feedforward: Feedforward::None,
-        shaper: ShaperName::None,
-    },
-    Case {
-        label: "lqr + zv",
-        mode: ControlMode::Lqr,
-        feedforward: Feedforward::None,
-        shaper: ShaperName::Zv,
-    },
+    case("pd", ControlMode::Pd, Feedforward::None, ShaperName::None),
+    case(
+        "pd + zv",
+        ControlMode::Pd,
+        Feedforward::None,
+        ShaperName::Zv,
+    ),
+    case("lqr", ControlMode::Lqr, Feedforward::None, ShaperName::None),
+    case(
+        "lqr + zv",
+        ControlMode::Lqr,
+        Feedforward::None,
+        ShaperName::Zv,
+    ),
 ];
 
 /// RMS and largest magnitude.
@@ -131,8 +130,7 @@ struct Outcome {
     sway: Vec<Pair>,
     travel: Vec<Pair>,
     force: Vec<Pair>,
-    /// Moves: largest sway after the move, and the position error at the end.
-    residual: Vec<f64>,
+    /// Moves: the position error at the end (the residual sway is `sway` after the move).
     end_error: f64,
 }
 
@@ -174,10 +172,11 @@ struct Layout {
     drives: Vec<(&'static str, &'static str, f64)>,
 }
 
-fn outcome(rec: &Record, lay: &Layout, window: Option<(f64, f64)>, target: &[f64]) -> Outcome {
+/// The outcome of a run; with `after` (moves), the sway counts only from that time on.
+fn outcome(rec: &Record, lay: &Layout, after: Option<f64>, target: &[f64]) -> Outcome {
     let col = |n: &str| rec.column(n).unwrap_or_default();
     let t = col("t");
-    let inside = |k: usize| window.is_none_or(|(a, _)| t[k] >= a - 1e-9);
+    let inside = |k: usize| after.is_none_or(|a| t[k] >= a - 1e-9);
     let mut o = Outcome::default();
     for s in &lay.sway {
         let v = col(s);
@@ -191,33 +190,15 @@ fn outcome(rec: &Record, lay: &Layout, window: Option<(f64, f64)>, target: &[f64
     for (k, (coord, input, start)) in lay.drives.iter().enumerate() {
         let x = col(coord);
         o.travel.push(pair(x.iter().map(|v| v - start - target[k])));
+        if target[k] != 0.0 {
+            o.end_error = x.last().map_or(0.0, |v| v - start - target[k]);
+        }
         if let Some(j) = rec.index(input) {
             let st = &rec.stats[j];
             o.force.push(Pair {
                 rms: st.rms(),
                 max: st.max_abs,
             });
-        }
-    }
-    if let Some((a, _)) = window {
-        for s in &lay.sway {
-            let v = col(s);
-            let m = v
-                .iter()
-                .zip(&t)
-                .filter(|(_, tt)| **tt >= a - 1e-9)
-                .map(|(x, _)| x.to_degrees().abs())
-                .fold(0.0, f64::max);
-            o.residual.push(m);
-        }
-        if let Some((k, (coord, _, start))) = lay
-            .drives
-            .iter()
-            .enumerate()
-            .find(|(k, _)| target[*k] != 0.0)
-        {
-            let x = col(coord);
-            o.end_error = x.last().map_or(0.0, |v| v - start - target[k]);
         }
     }
     o
@@ -330,8 +311,8 @@ pub fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     progress.stage(Some("preparing the vessel"));
     let vessel = sargs.vessel(&base)?;
     progress.stage(None);
-    let lqr_design = control::design(&with_case(&base, SEA_CASES[2])?, &setup)?;
-    let pd_design = control::design(&with_case(&base, SEA_CASES[1])?, &setup)?;
+    let lqr_design = control::design(&with_case(&base, SEA_CASES[LQR])?, &setup)?;
+    let pd_design = control::design(&with_case(&base, SEA_CASES[PD])?, &setup)?;
     output::ensure_dir(&args.out)?;
     let (md, js) = if args.moves {
         moves(args, &base, &vessel, &lay, settle, &progress)?
@@ -438,7 +419,7 @@ fn sea(
             let rec = run_case(base, vessel, SEA_CASES[c], args.headings[h], seed)?;
             progress.inc();
             let o = outcome(&rec, lay, None, &zero);
-            Ok((o, (seed == 1).then_some(rec)))
+            Ok((o, (seed == 1 && (c == HELD || c == LQR)).then_some(rec)))
         })
         .collect::<Result<_, String>>()?;
     let at = |h: usize, c: usize| -> Vec<&(Outcome, Option<Record>)> {
@@ -464,7 +445,7 @@ fn sea(
     let cols = 1 + 3 * lay.sway.len() + 2 * lay.drives.len();
     md.push_str(&format!("|---|{}\n", "---|".repeat(cols)));
     for (h, &heading) in args.headings.iter().enumerate() {
-        let held = at(h, 0);
+        let held = at(h, HELD);
         let held_rms: Vec<f64> = (0..lay.sway.len())
             .map(|k| mean(held.iter().map(|r| r.0.sway[k].rms)))
             .collect();
@@ -507,7 +488,7 @@ fn sea(
         }
         // The figure: held against the LQR, seed 1.
         let rec_of = |c: usize| at(h, c).into_iter().find_map(|r| r.1.as_ref());
-        if let (Some(held), Some(lqr)) = (rec_of(0), rec_of(2)) {
+        if let (Some(held), Some(lqr)) = (rec_of(HELD), rec_of(LQR)) {
             let t = held.column("t").unwrap_or_default();
             let panels: Vec<Panel> = lay
                 .sway
@@ -578,7 +559,7 @@ fn moves(
             b.vessel.motions = seas[s].1;
             let rec = run_case(&b, vessel, MOVE_CASES[c], heading, 1)?;
             progress.inc();
-            Ok((outcome(&rec, lay, Some((end, end + settle)), &target), rec))
+            Ok((outcome(&rec, lay, Some(end), &target), rec))
         })
         .collect::<Result<_, String>>()?;
     let mut md = format!(
@@ -599,8 +580,8 @@ fn moves(
         let _ = write!(md, "| {} | {} |", seas[s].0, MOVE_CASES[c].label);
         let mut entry = json!({"water": seas[s].0, "controller": MOVE_CASES[c].label});
         for (k, name) in lay.sway.iter().enumerate() {
-            let _ = write!(md, " {:.3} | {:.3} |", o.residual[k], o.sway[k].rms);
-            entry[format!("residual_max_{name}_deg")] = json!(o.residual[k]);
+            let _ = write!(md, " {:.3} | {:.3} |", o.sway[k].max, o.sway[k].rms);
+            entry[format!("residual_max_{name}_deg")] = json!(o.sway[k].max);
             entry[format!("rms_after_{name}_deg")] = json!(o.sway[k].rms);
         }
         let fmax = o.force.iter().map(|p| p.max).fold(0.0, f64::max);

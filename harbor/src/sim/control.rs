@@ -7,7 +7,8 @@
 //! Nothing here knows a model by name: the drives, the weights and the modes all come from
 //! what the model declares and from its linearization.
 
-use super::plant::{ROPE_LENGTH, SHIP_MOTIONS};
+use super::linearize::{rest_linearization, still_prescribed};
+use super::plant::SHIP_MOTIONS;
 use super::scenario::Setup;
 use super::smoother::SavitzkyGolay;
 use crate::config::{ControlMode, Feedforward, Scenario, ShaperName};
@@ -120,13 +121,7 @@ pub fn rest(setup: &Setup) -> (Vec<f64>, Vec<f64>) {
     let n = m.coordinates().len();
     let mut x0 = setup.x0.clone();
     x0[n..].fill(0.0);
-    let mut s0 = vec![0.0; 3 * m.prescribed().len()];
-    for (k, q) in m.prescribed().iter().enumerate() {
-        if q.name == ROPE_LENGTH {
-            s0[3 * k] = setup.hoist.at(0.0)[0];
-        }
-    }
-    (x0, s0)
+    (x0, still_prescribed(m, setup.hoist.at(0.0)[0]))
 }
 
 fn eigen_modes(a: &DMatrix<f64>) -> Vec<Mode> {
@@ -178,18 +173,9 @@ pub fn design(sc: &Scenario, setup: &Setup) -> Result<Design, String> {
             ));
         }
     }
-    let u0 = vec![0.0; model.inputs().len()];
-    let lin = model
-        .linearization(q0, &zeros, &s0, &u0, &setup.held)
-        .map_err(|e| format!("control: the linearization of `{name}` at rest: {e}"))?;
-    let scale = lin.a.amax().max(1.0);
-    if lin.q_dd.amax() > 1e-9 * scale {
-        return Err(format!(
-            "control: `{name}` is not at rest in its initial position with the ship still \
-             (q'' = {:?}); the controller is designed about a rest state",
-            lin.q_dd.as_slice()
-        ));
-    }
+    let rope = setup.hoist.at(0.0)[0];
+    let lin = rest_linearization(model, q0, &setup.held, rope)
+        .map_err(|e| format!("control: the linearization at rest: {e}"))?;
     let mut held_drives = setup.held.clone();
     for d in &drives {
         held_drives[d.coordinate] = true;
@@ -197,9 +183,8 @@ pub fn design(sc: &Scenario, setup: &Setup) -> Result<Design, String> {
     let open_loop = if held_drives.iter().all(|&h| h) {
         Vec::new()
     } else {
-        let l = model
-            .linearization(q0, &zeros, &s0, &u0, &held_drives)
-            .map_err(|e| format!("control: the linearization of `{name}` drives held: {e}"))?;
+        let l = rest_linearization(model, q0, &held_drives, rope)
+            .map_err(|e| format!("control: the linearization with the drives held: {e}"))?;
         eigen_modes(&l.a)
     };
     let limits = DriveLimits {
@@ -217,14 +202,18 @@ pub fn design(sc: &Scenario, setup: &Setup) -> Result<Design, String> {
             .collect(),
     };
     let nu = drives.len();
-    let mut k = DMatrix::zeros(nu, 2 * n);
+    // The gain on the moving coordinates' state (lin.coordinates, then their rates).
+    let kk = lin.coordinates.len();
+    let moving = |i: usize| lin.coordinates.iter().position(|&c| c == i);
+    let mut k_moving = DMatrix::zeros(nu, 2 * kk);
     let mut lqr_design = None;
     match k_set.mode {
         ControlMode::Pd => {
             let w = k_set.servo_frequency;
             for d in &drives {
-                k[(d.input, d.coordinate)] = d.mass * w * w;
-                k[(d.input, n + d.coordinate)] = 2.0 * SERVO_DAMPING * d.mass * w;
+                let a = moving(d.coordinate).expect("a drive's coordinate is not held");
+                k_moving[(d.input, a)] = d.mass * w * w;
+                k_moving[(d.input, kk + a)] = 2.0 * SERVO_DAMPING * d.mass * w;
             }
         }
         ControlMode::Lqr => {
@@ -259,13 +248,7 @@ pub fn design(sc: &Scenario, setup: &Setup) -> Result<Design, String> {
             let weights = LqrWeights::bryson(&states, &inputs).map_err(control_error)?;
             let design = lqr(&lin.a, &lin.b, &weights)
                 .map_err(|e| format!("control.mode = \"lqr\" on `{name}`: {e}"))?;
-            let kk = lin.coordinates.len();
-            for (a, &i) in lin.coordinates.iter().enumerate() {
-                for r in 0..nu {
-                    k[(r, i)] = design.k[(r, a)];
-                    k[(r, n + i)] = design.k[(r, kk + a)];
-                }
-            }
+            k_moving.copy_from(&design.k);
             lqr_design = Some(design);
         }
         ControlMode::None | ControlMode::Held => {
@@ -275,16 +258,13 @@ pub fn design(sc: &Scenario, setup: &Setup) -> Result<Design, String> {
             ));
         }
     }
-    // The closed loop on the moving coordinates.
-    let kk = lin.coordinates.len();
-    let mut k_moving = DMatrix::zeros(nu, 2 * kk);
-    for (a, &i) in lin.coordinates.iter().enumerate() {
-        for r in 0..nu {
-            k_moving[(r, a)] = k[(r, i)];
-            k_moving[(r, kk + a)] = k[(r, n + i)];
-        }
-    }
     let closed_loop = eigen_modes(&(&lin.a - &lin.b * &k_moving));
+    // The same gain on the model's whole state, zero on held coordinates.
+    let mut k = DMatrix::zeros(nu, 2 * n);
+    for (a, &i) in lin.coordinates.iter().enumerate() {
+        k.column_mut(i).copy_from(&k_moving.column(a));
+        k.column_mut(n + i).copy_from(&k_moving.column(kk + a));
+    }
     Ok(Design {
         mode: k_set.mode,
         drives,

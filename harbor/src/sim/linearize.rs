@@ -8,34 +8,51 @@ use crate::linear::{Channel, LinearModel};
 use harbor_eom::{Linearization, Model};
 use nalgebra::DMatrix;
 
-/// The linearization of `model` about the still equilibrium: q = 0, q' = 0, the ship still and
-/// level, the rope at length `rope`, the inputs zero, the coordinates marked in `held` kept
-/// still. Errors say why (the state is not an equilibrium, the mass matrix is singular).
-pub fn still_linearization(
-    model: &dyn Model,
-    held: &[bool],
-    rope: f64,
-) -> Result<Linearization, String> {
-    let n = model.coordinates().len();
+/// The prescribed motions (s, s', s'' of each) of the ship still and level with the rope at
+/// length `rope`.
+pub fn still_prescribed(model: &dyn Model, rope: f64) -> Vec<f64> {
     let mut s = vec![0.0; 3 * model.prescribed().len()];
     for (k, q) in model.prescribed().iter().enumerate() {
         if q.name == ROPE_LENGTH {
             s[3 * k] = rope;
         }
     }
+    s
+}
+
+/// The linearization of `model` at rest at positions `q0`: q' = 0, the ship still and level,
+/// the rope at length `rope`, the inputs zero, the coordinates marked in `held` kept still.
+/// Errors say why (the state is not an equilibrium, the mass matrix is singular).
+pub fn rest_linearization(
+    model: &dyn Model,
+    q0: &[f64],
+    held: &[bool],
+    rope: f64,
+) -> Result<Linearization, String> {
+    let n = model.coordinates().len();
+    let s = still_prescribed(model, rope);
     let u = vec![0.0; model.inputs().len()];
     let lin = model
-        .linearization(&vec![0.0; n], &vec![0.0; n], &s, &u, held)
+        .linearization(q0, &vec![0.0; n], &s, &u, held)
         .map_err(|e| e.to_string())?;
     let scale = lin.a.amax().max(1.0);
     if lin.q_dd.amax() > 1e-9 * scale {
         return Err(format!(
-            "model `{}` is not at rest at q = 0 with the ship still: q'' = {:?}",
+            "model `{}` is not at rest at q = {q0:?} with the ship still: q'' = {:?}",
             model.name(),
             lin.q_dd.as_slice()
         ));
     }
     Ok(lin)
+}
+
+/// The linearization of `model` about the still equilibrium q = 0 ([`rest_linearization`]).
+pub fn still_linearization(
+    model: &dyn Model,
+    held: &[bool],
+    rope: f64,
+) -> Result<Linearization, String> {
+    rest_linearization(model, &vec![0.0; model.coordinates().len()], held, rope)
 }
 
 /// The [`LinearModel`] of [`still_linearization`]: the moving coordinates, driven by the
